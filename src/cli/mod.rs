@@ -1,0 +1,171 @@
+//! Command-line interface: argument parsing, dispatch, exit codes.
+//!
+//! Exit status: 0 success; 2 bad input (configuration, flag value, usage),
+//! with a one-line message on stderr and nothing on stdout; 1 any other
+//! failure (numerical, I/O, a failed validation case).
+
+mod models;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use wheelrail::params::Config;
+use wheelrail::{Error, ParameterError};
+
+/// An error the user caused (exit status 2).
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+/// Vertical wheelset / slab track interaction due to rail corrugation
+/// (T. Mazilu, 2014): modal Timoshenko wheelset, moving-load track
+/// receptance, non-linear Hertz contact, time- and frequency-domain solvers.
+#[derive(Debug, Parser)]
+#[command(name = "wheelrail", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Print the default configuration as a commented TOML file.
+    Params,
+    /// Symmetric natural frequencies of the wheelset (transfer-matrix and FE).
+    Modes {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Print JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Wheel, rail and contact receptances and the force per roughness.
+    Receptance {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Velocity of the wheelset, m/s.
+        #[arg(long, value_name = "V")]
+        velocity: String,
+        /// Frequencies seen by the moving wheel, Hz, comma-separated.
+        #[arg(long, value_name = "F1,F2,...")]
+        freq: String,
+        /// Print JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Track critical speed, cut-on frequencies and dispersion curves.
+    CriticalSpeed {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Print JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Loads `--config` or the defaults.
+pub fn load_config(path: &Option<PathBuf>) -> Result<Config, Error> {
+    match path {
+        Some(p) => Config::from_file(p),
+        None => Ok(Config::default()),
+    }
+}
+
+/// Parses a flag value as a number; the error names the flag.
+pub fn parse_number(flag: &str, text: &str) -> Result<f64, UsageError> {
+    text.trim()
+        .parse::<f64>()
+        .map_err(|_| UsageError(format!("{flag} = {text:?} is not a number")))
+}
+
+/// Parses a flag value with the range of a configuration key.
+#[allow(dead_code)] // used by `run` (next commit)
+pub fn parse_as_key(flag: &str, text: &str, key: &str) -> anyhow::Result<f64> {
+    let v = parse_number(flag, text)?;
+    Ok(wheelrail::params::check(key, key, v).map_err(|e| e.with_parameter(flag))?)
+}
+
+fn is_usage(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<UsageError>().is_some()
+            || c.downcast_ref::<ParameterError>().is_some()
+            || matches!(
+                c.downcast_ref::<Error>(),
+                Some(Error::Parameter(_)) | Some(Error::Config(_))
+            )
+    })
+}
+
+/// Runs the command line; returns the exit status.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            match e.kind() {
+                ErrorKind::DisplayHelp
+                | ErrorKind::DisplayVersion
+                | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+                    let _ = e.print();
+                    return if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                        ExitCode::from(2)
+                    } else {
+                        ExitCode::SUCCESS
+                    };
+                }
+                _ => {
+                    let text = e.to_string();
+                    let first = text.lines().next().unwrap_or("invalid arguments");
+                    eprintln!("{first} (see wheelrail --help)");
+                    return ExitCode::from(2);
+                }
+            }
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let msg = format!("{e:#}").replace('\n', " ");
+            eprintln!("error: {msg}");
+            if is_usage(&e) {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}
+
+fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Params => {
+            print!("{}", wheelrail::params::default_toml());
+            Ok(())
+        }
+        Command::Modes { config, json } => models::modes(&load_config(&config)?, json),
+        Command::Receptance {
+            config,
+            velocity,
+            freq,
+            json,
+        } => {
+            let cfg = load_config(&config)?;
+            models::receptance(&cfg, &velocity, &freq, json)
+        }
+        Command::CriticalSpeed { config, json } => {
+            models::critical_speed(&load_config(&config)?, json)
+        }
+    }
+}

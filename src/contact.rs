@@ -1,0 +1,215 @@
+//! The wheel/rail contact: a non-linear Hertz spring with loss of contact
+//! (MODEL.md §4),
+//!
+//! `Q = C_H delta^(3/2)` for `delta > 0`, `Q = 0` otherwise,
+//!
+//! with `C_H` given or computed from the wheel rolling radius and the rail
+//! crown radius by elliptic Hertz theory (CASES.md §4).
+
+use crate::error::{NumericalError, ParameterError};
+use crate::params::{ContactParams, STEEL_POISSON_RATIO, STEEL_YOUNG_MODULUS_PA};
+
+/// Complete elliptic integrals of the first and second kind, `K(k)` and
+/// `E(k)` of modulus `k` (`0 <= k < 1`), by the arithmetic-geometric mean
+/// (quadratic convergence, machine precision).
+pub fn elliptic_ke(k: f64) -> (f64, f64) {
+    let (kk, s) = elliptic_k_and_sum(k);
+    (kk, kk * (1.0 - s))
+}
+
+/// `K(k)` and `S = 1 - E/K = sum_n 2^(n-1) c_n^2` from the AGM, so that
+/// `K - E = K S` is free of cancellation for small `k` (`S ~ k^2 / 2`).
+fn elliptic_k_and_sum(k: f64) -> (f64, f64) {
+    let mut a = 1.0;
+    let mut b = (1.0 - k * k).sqrt();
+    let mut c = k;
+    let mut sum = 0.5 * c * c;
+    let mut pow = 0.5;
+    for _ in 0..64 {
+        let an = 0.5 * (a + b);
+        let bn = (a * b).sqrt();
+        // c_{n+1} = (a_n - b_n) / 2 = c_n^2 / (4 a_{n+1}), free of cancellation
+        c = c * c / (4.0 * an);
+        pow *= 2.0;
+        sum += pow * c * c;
+        a = an;
+        b = bn;
+        if c.abs() < 1e-17 * a {
+            break;
+        }
+    }
+    (std::f64::consts::PI / (2.0 * a), sum)
+}
+
+/// Hertz constant `C_H`, N/m^1.5, of a wheel of rolling radius `r_wheel`
+/// (m, flat transversally: conical tread) on a rail of crown radius
+/// `r_rail` (m, straight longitudinally), both of Young's modulus `young`
+/// (Pa) and Poisson's ratio `nu`:
+/// curvature sums `A = 1/(2 R_wheel)`, `B = 1/(2 R_rail)`,
+/// `E* = E / (2 (1 - nu^2))`; the eccentricity `e` of the contact ellipse
+/// solves `B/A = [E(e)/(1 - e^2) - K(e)] / [K(e) - E(e)]` (with `B >= A`,
+/// else the roles swap); then `a^3 = 3 Q (K - E) / (2 pi E* A e^2)`,
+/// `delta = 3 Q K / (2 pi a E*)` and `C_H = Q / delta^(3/2)` (independent of
+/// `Q`). For `A = B` it is the sphere value `(4/3) E* sqrt(R)`.
+///
+/// # Errors
+/// [`NumericalError`] if the eccentricity equation cannot be solved (only
+/// for curvature ratios beyond 1e12).
+pub fn hertz_constant(
+    r_wheel: f64,
+    r_rail: f64,
+    young: f64,
+    nu: f64,
+) -> Result<f64, NumericalError> {
+    let e_star = young / (2.0 * (1.0 - nu * nu));
+    let (mut a, mut b) = (1.0 / (2.0 * r_wheel), 1.0 / (2.0 * r_rail));
+    if a > b {
+        std::mem::swap(&mut a, &mut b);
+    }
+    let ratio = b / a;
+    if (ratio - 1.0).abs() < 1e-12 {
+        // circular contact
+        let r = 1.0 / (2.0 * a);
+        return Ok(4.0 / 3.0 * e_star * r.sqrt());
+    }
+    // solve in m = e^2 on (0, 1); the right side rises from 1 to infinity
+    // [E/(1-m) - K] / [K - E] = (m - S) / ((1 - m) S) with E = K (1 - S):
+    // no cancellation as m -> 0 (the ratio -> 1 + 3m/4)
+    let f = |m: f64| {
+        let (_, s) = elliptic_k_and_sum(m.sqrt());
+        (m - s) / ((1.0 - m) * s) - ratio
+    };
+    // bracket: f(m) < 0 near 0, > 0 near 1
+    let mut hi = 0.5;
+    let mut tries = 0;
+    while f(hi) < 0.0 {
+        hi = 1.0 - 0.5 * (1.0 - hi);
+        tries += 1;
+        if tries > 60 {
+            return Err(NumericalError::NoConvergence {
+                what: "Hertz contact-ellipse eccentricity",
+                detail: format!("curvature ratio {ratio:e} too large"),
+            });
+        }
+    }
+    let m =
+        crate::numerics::brent_root(f, 1e-300, hi, 1e-17, "Hertz contact-ellipse eccentricity")?;
+    let (k, s) = elliptic_k_and_sum(m.sqrt());
+    // C_H = Q / delta^1.5 with a = (3 Q (K-E) / (2 pi E* A e^2))^(1/3),
+    // delta = 3 Q K / (2 pi a E*); take Q = 1 N; K - E = K S
+    let q = 1.0;
+    let semi = (3.0 * q * k * s / (2.0 * std::f64::consts::PI * e_star * a * m)).cbrt();
+    let delta = 3.0 * q * k / (2.0 * std::f64::consts::PI * semi * e_star);
+    Ok(q / delta.powf(1.5))
+}
+
+/// The Hertz spring at a static load: the plan object of the contact law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// Hertz constant `C_H`, N/m^1.5.
+    c_h: f64,
+    /// Static load `Q0`, N.
+    q0: f64,
+}
+
+impl Contact {
+    /// Builds the contact from its parameters (computing `C_H` from the radii
+    /// when they are given).
+    ///
+    /// # Errors
+    /// [`ParameterError`] for invalid values or an ambiguous/missing Hertz
+    /// constant.
+    pub fn new(p: &ContactParams) -> Result<Self, ParameterError> {
+        p.validate()?;
+        let c_h = match p.hertz_constant_n_per_m1_5 {
+            Some(c) => c,
+            None => {
+                let (Some(rw), Some(rr)) = (p.wheel_radius_m, p.rail_crown_radius_m) else {
+                    return Err(ParameterError::Missing {
+                        parameter: "contact.hertz_constant_n_per_m1_5".into(),
+                        reason: "give the Hertz constant or both radii".into(),
+                    });
+                };
+                let e = p.young_modulus_pa.unwrap_or(STEEL_YOUNG_MODULUS_PA);
+                let nu = p.poisson_ratio.unwrap_or(STEEL_POISSON_RATIO);
+                hertz_constant(rw, rr, e, nu).map_err(|err| ParameterError::Inconsistent {
+                    parameter: "contact.wheel_radius_m".into(),
+                    reason: format!(
+                        "the Hertz constant cannot be computed from these radii: {err}"
+                    ),
+                })?
+            }
+        };
+        Contact::from_constant(c_h, p.static_load_n)
+    }
+
+    /// Builds the contact from `C_H` (N/m^1.5) and `Q0` (N).
+    ///
+    /// # Errors
+    /// [`ParameterError`] if either is out of its range.
+    pub fn from_constant(c_h: f64, q0: f64) -> Result<Self, ParameterError> {
+        crate::params::check(
+            "contact.hertz_constant_n_per_m1_5",
+            "contact.hertz_constant_n_per_m1_5",
+            c_h,
+        )?;
+        crate::params::check("contact.static_load_n", "contact.static_load_n", q0)?;
+        Ok(Contact { c_h, q0 })
+    }
+
+    /// Hertz constant `C_H`, N/m^1.5.
+    pub fn hertz_constant(&self) -> f64 {
+        self.c_h
+    }
+
+    /// Static load `Q0`, N.
+    pub fn static_load(&self) -> f64 {
+        self.q0
+    }
+
+    /// Static compression `delta_0 = (Q0 / C_H)^(2/3)`, m.
+    pub fn static_compression(&self) -> f64 {
+        (self.q0 / self.c_h).powf(2.0 / 3.0)
+    }
+
+    /// Linearised stiffness at the static load
+    /// `k_H = (3/2) C_H^(2/3) Q0^(1/3)`, N/m.
+    pub fn linear_stiffness(&self) -> f64 {
+        1.5 * self.c_h.powf(2.0 / 3.0) * self.q0.cbrt()
+    }
+
+    /// Contact force for the compression `delta` (m), N; 0 for `delta <= 0`.
+    pub fn force(&self, delta: f64) -> f64 {
+        if delta > 0.0 {
+            self.c_h * delta * delta.sqrt()
+        } else {
+            0.0
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// AGM elliptic integrals agree with tabulated values to 1e-15.
+    const ELLIPTIC_TOL: f64 = 1e-14;
+
+    #[test]
+    fn elliptic_integrals_known_values() {
+        // K(0) = E(0) = pi/2; K(1/sqrt2) = Gamma(1/4)^2 / (4 sqrt(pi))
+        let (k, e) = elliptic_ke(0.0);
+        assert!((k - std::f64::consts::FRAC_PI_2).abs() < ELLIPTIC_TOL);
+        assert!((e - std::f64::consts::FRAC_PI_2).abs() < ELLIPTIC_TOL);
+        let (k, e) = elliptic_ke(std::f64::consts::FRAC_1_SQRT_2);
+        assert!((k - 1.854_074_677_301_372).abs() < ELLIPTIC_TOL, "{k}");
+        assert!((e - 1.350_643_881_047_675_5).abs() < ELLIPTIC_TOL, "{e}");
+        // near k -> 1 (K ~ ln(4/k')): mpmath ellipk(0.9999), ellipe(0.9999)
+        let (k, e) = elliptic_ke(0.9999f64.sqrt());
+        assert!(
+            (k - 5.991_589_340_507_051).abs() < 10.0 * ELLIPTIC_TOL * k,
+            "{k}"
+        );
+        assert!((e - 1.000_274_582_430_663).abs() < ELLIPTIC_TOL, "{e}");
+    }
+}

@@ -1,0 +1,19 @@
+//! wheelrail (crate docs written below)
+
+// `!(x <= tol)` is used on purpose: it is true for NaN, so a NaN fails a check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod contact;
+pub mod error;
+pub mod frequency;
+pub mod numerics;
+pub mod params;
+pub mod poly;
+pub mod quad;
+pub mod schema;
+pub mod system;
+pub mod tolerances;
+pub mod track;
+pub mod wheelset;
+
+pub use error::{Error, NumericalError, ParameterError, Result};

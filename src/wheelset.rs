@@ -1,0 +1,712 @@
+//! The wheelset: a uniform free-free Timoshenko axle carrying rigid bodies
+//! (axle boxes, wheels, brake discs), symmetric modes only (MODEL.md §2).
+//!
+//! Two independent methods give the symmetric natural frequencies and the
+//! mass-normalised mode values at the wheel:
+//! - [`Wheelset::fe_modes`]: a Timoshenko finite-element model of the half
+//!   axle (interdependent-interpolation elements: cubic deflection, quadratic
+//!   rotation, exact static stiffness, no shear locking; consistent mass with
+//!   rotary inertia), symmetry `psi = 0` imposed at the centre;
+//! - [`Wheelset::tmm_modes`]: the exact transfer-matrix frequency equation of
+//!   the Timoshenko beam segments between the bodies, with the body jumps
+//!   `V+ = V- - M w^2 v`, `M+ = M- - J w^2 psi`, roots bracketed by a scan
+//!   and refined by Brent's method.
+//!
+//! [`WheelsetModes`] is the plan object the solvers use: the modes up to the
+//! highest frequency kept, with the receptance `alpha_w(omega)` and the
+//! Green's function `g_w(t)` at the wheel (the rigid translation included).
+
+use num_complex::Complex64;
+
+use crate::error::{Error, NumericalError, ParameterError};
+use crate::numerics::{brent_root, expm4, gauss_legendre, mat4_mul, Mat4, MAT4_IDENTITY};
+use crate::params::WheelsetParams;
+
+/// Largest element length of the finite-element check mesh, m. The
+/// interdependent-interpolation element carries a constant shear strain, so
+/// its frequencies converge like h^2 where shear matters (measured: 2.3e-4
+/// relative at 4.1 kHz with 1 cm, 6e-5 with 5 mm); the check in
+/// [`Wheelset::modal`] Richardson-extrapolates the meshes h and h/2, which
+/// removes the h^2 term (measured 5e-6).
+pub const FE_MAX_ELEMENT_LENGTH_M: f64 = 0.01;
+
+/// Frequency step of the transfer-matrix root scan, Hz. Two symmetric
+/// modes closer than this would be missed; the FE/TMM count check catches it.
+pub const TMM_SCAN_STEP_HZ: f64 = 0.5;
+
+/// Relative size of the rigid-mode eigenvalue of the FE model compared with
+/// the first flexible one, above which the model is reported as broken.
+const RIGID_MODE_TOLERANCE: f64 = 1e-8;
+
+/// Shift of the shift-invert FE eigenproblem, Hz (near the lowest flexible
+/// modes, which are then resolved to ~1e-12 relative).
+const FE_SHIFT_HZ: f64 = 100.0;
+
+/// One symmetric mode of the free-free wheelset.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mode {
+    /// Natural frequency, Hz (0 for the rigid translation).
+    pub frequency_hz: f64,
+    /// Deflection at the wheel of the mode normalised to unit modal mass of
+    /// the whole wheelset, 1/sqrt(kg).
+    pub wheel_value: f64,
+}
+
+impl Mode {
+    /// Angular natural frequency, rad/s.
+    pub fn omega(&self) -> f64 {
+        2.0 * std::f64::consts::PI * self.frequency_hz
+    }
+}
+
+/// A rigid body on the half axle, as the models see it.
+#[derive(Debug, Clone, Copy)]
+struct HalfBody {
+    /// Position from the left end, m (at most l/2).
+    y: f64,
+    /// Mass on the half model, kg (half the mass for a body at the centre).
+    mass: f64,
+    /// Inertia on the half model, kg m^2.
+    inertia: f64,
+    /// Is this a wheel?
+    wheel: bool,
+}
+
+/// A validated wheelset.
+#[derive(Debug, Clone)]
+pub struct Wheelset {
+    params: WheelsetParams,
+    /// Cross-section area, m^2.
+    area: f64,
+    /// Second moment of area, m^4.
+    second_moment: f64,
+    half_bodies: Vec<HalfBody>,
+    wheel_y: f64,
+}
+
+impl Wheelset {
+    /// Builds a wheelset from its parameters.
+    ///
+    /// # Errors
+    /// [`ParameterError`] for any invalid value or body layout (see
+    /// [`WheelsetParams::validate`]).
+    pub fn new(params: &WheelsetParams) -> Result<Self, ParameterError> {
+        params.validate()?;
+        let d = params.axle_diameter_m;
+        let area = std::f64::consts::PI * d * d / 4.0;
+        let second_moment = std::f64::consts::PI * d.powi(4) / 64.0;
+        let half = 0.5 * params.axle_length_m;
+        let mut half_bodies: Vec<HalfBody> = params
+            .bodies
+            .iter()
+            .filter(|b| b.position_m <= half + crate::params::POSITION_TOLERANCE_M)
+            .map(|b| {
+                let at_centre = (b.position_m - half).abs() <= crate::params::POSITION_TOLERANCE_M;
+                let f = if at_centre { 0.5 } else { 1.0 };
+                HalfBody {
+                    y: if at_centre { half } else { b.position_m },
+                    mass: f * b.mass_kg,
+                    inertia: f * b.inertia_kg_m2,
+                    wheel: b.role == crate::params::BodyRole::Wheel,
+                }
+            })
+            .collect();
+        half_bodies.sort_by(|a, b| a.y.total_cmp(&b.y));
+        let wheel_y = half_bodies
+            .iter()
+            .find(|b| b.wheel)
+            .map(|b| b.y)
+            .ok_or_else(|| ParameterError::Inconsistent {
+                parameter: "wheelset.bodies".into(),
+                reason: "no wheel on the left half of the axle".into(),
+            })?;
+        Ok(Wheelset {
+            params: params.clone(),
+            area,
+            second_moment,
+            half_bodies,
+            wheel_y,
+        })
+    }
+
+    /// The parameters it was built from.
+    pub fn params(&self) -> &WheelsetParams {
+        &self.params
+    }
+
+    /// Total mass, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.params.total_mass_kg()
+    }
+
+    /// Position of the (left) wheel from the left axle end, m.
+    pub fn wheel_position(&self) -> f64 {
+        self.wheel_y
+    }
+
+    /// Onset of the second Timoshenko spectrum `sqrt(kappa G A / (rho I))`,
+    /// Hz; above it the beam model loses physical meaning.
+    pub fn second_spectrum_hz(&self) -> f64 {
+        let p = &self.params;
+        (p.shear_coefficient * p.shear_modulus_pa * self.area
+            / (p.density_kg_per_m3 * self.second_moment))
+            .sqrt()
+            / (2.0 * std::f64::consts::PI)
+    }
+
+    /// Station positions of the half axle: ends, bodies, centre (sorted, unique).
+    fn stations(&self) -> Vec<f64> {
+        let half = 0.5 * self.params.axle_length_m;
+        let mut s = vec![0.0];
+        for b in &self.half_bodies {
+            if b.y > 0.0 && b.y < half {
+                s.push(b.y);
+            }
+        }
+        s.push(half);
+        s
+    }
+
+    // ---- finite elements --------------------------------------------------
+
+    /// Symmetric modes by the Timoshenko finite-element model with elements no
+    /// longer than `max_element_length` m, ascending, the rigid translation
+    /// first (frequency 0); all modes of the half model are returned.
+    ///
+    /// # Errors
+    /// [`NumericalError`] if the mass matrix is not positive definite, the
+    /// eigensolver fails or the rigid mode is not found.
+    pub fn fe_modes(&self, max_element_length: f64) -> Result<Vec<Mode>, NumericalError> {
+        let p = &self.params;
+        let (e, g, rho, kappa) = (
+            p.young_modulus_pa,
+            p.shear_modulus_pa,
+            p.density_kg_per_m3,
+            p.shear_coefficient,
+        );
+        let (a, i2) = (self.area, self.second_moment);
+        let ei = e * i2;
+        let kga = kappa * g * a;
+        // node coordinates
+        let st = self.stations();
+        let mut nodes = vec![0.0];
+        for w in st.windows(2) {
+            let len = w[1] - w[0];
+            let n = (len / max_element_length).ceil().max(1.0) as usize;
+            for k in 1..=n {
+                nodes.push(w[0] + len * k as f64 / n as f64);
+            }
+        }
+        let nn = nodes.len();
+        // dofs: 2 per node (v, psi); the centre psi is removed (symmetry)
+        let ndof_full = 2 * nn;
+        let removed = 2 * (nn - 1) + 1;
+        let map = |d: usize| -> Option<usize> {
+            use std::cmp::Ordering;
+            match d.cmp(&removed) {
+                Ordering::Less => Some(d),
+                Ordering::Equal => None,
+                Ordering::Greater => Some(d - 1),
+            }
+        };
+        let n = ndof_full - 1;
+        let mut kmat = faer::Mat::<f64>::zeros(n, n);
+        let mut mmat = faer::Mat::<f64>::zeros(n, n);
+        let (gx, gw) = gauss_legendre(5);
+        for el in 0..nn - 1 {
+            let h = nodes[el + 1] - nodes[el];
+            let phi = 12.0 * ei / (kga * h * h);
+            let c = 1.0 / (1.0 + phi);
+            let mut ke = [[0.0; 4]; 4];
+            let mut me = [[0.0; 4]; 4];
+            for (xg, wg) in gx.iter().zip(&gw) {
+                let xi = 0.5 * (xg + 1.0);
+                let wgt = 0.5 * wg * h;
+                let (x2, x3) = (xi * xi, xi * xi * xi);
+                let nv = [
+                    c * (2.0 * x3 - 3.0 * x2 - phi * xi + 1.0 + phi),
+                    c * h * (x3 - (2.0 + 0.5 * phi) * x2 + (1.0 + 0.5 * phi) * xi),
+                    -c * (2.0 * x3 - 3.0 * x2 - phi * xi),
+                    c * h * (x3 - (1.0 - 0.5 * phi) * x2 - 0.5 * phi * xi),
+                ];
+                // d/dy = (1/h) d/dxi
+                let dnv = [
+                    c * (6.0 * x2 - 6.0 * xi - phi) / h,
+                    c * (3.0 * x2 - (4.0 + phi) * xi + 1.0 + 0.5 * phi),
+                    -c * (6.0 * x2 - 6.0 * xi - phi) / h,
+                    c * (3.0 * x2 - (2.0 - phi) * xi - 0.5 * phi),
+                ];
+                let np = [
+                    6.0 * c * (x2 - xi) / h,
+                    c * (3.0 * x2 - (4.0 + phi) * xi + 1.0 + phi),
+                    -6.0 * c * (x2 - xi) / h,
+                    c * (3.0 * x2 - (2.0 - phi) * xi),
+                ];
+                let dnp = [
+                    6.0 * c * (2.0 * xi - 1.0) / (h * h),
+                    c * (6.0 * xi - (4.0 + phi)) / h,
+                    -6.0 * c * (2.0 * xi - 1.0) / (h * h),
+                    c * (6.0 * xi - (2.0 - phi)) / h,
+                ];
+                for r in 0..4 {
+                    for s in 0..4 {
+                        let gam_r = dnv[r] - np[r];
+                        let gam_s = dnv[s] - np[s];
+                        ke[r][s] += wgt * (ei * dnp[r] * dnp[s] + kga * gam_r * gam_s);
+                        me[r][s] += wgt * (rho * a * nv[r] * nv[s] + rho * i2 * np[r] * np[s]);
+                    }
+                }
+            }
+            let dofs = [2 * el, 2 * el + 1, 2 * el + 2, 2 * el + 3];
+            for r in 0..4 {
+                let Some(gr) = map(dofs[r]) else { continue };
+                for s in 0..4 {
+                    let Some(gs) = map(dofs[s]) else { continue };
+                    kmat[(gr, gs)] += ke[r][s];
+                    mmat[(gr, gs)] += me[r][s];
+                }
+            }
+        }
+        // rigid bodies at their nodes
+        let mut wheel_dof = 0;
+        for b in &self.half_bodies {
+            let node = nodes
+                .iter()
+                .enumerate()
+                .min_by(|x, y| (x.1 - b.y).abs().total_cmp(&(y.1 - b.y).abs()))
+                .map(|(k, _)| k)
+                .unwrap_or(0);
+            if let Some(d) = map(2 * node) {
+                mmat[(d, d)] += b.mass;
+                if b.wheel {
+                    wheel_dof = d;
+                }
+            }
+            if let Some(d) = map(2 * node + 1) {
+                mmat[(d, d)] += b.inertia;
+            }
+        }
+        // K x = lambda M x  ->  (L^-1 K L^-T) u = lambda u,  x = L^-T u
+        // Shift-invert so that the low modes are computed to full relative
+        // accuracy (the plain reduction L^-1 K L^-T resolves eigenvalues only
+        // to eps * lambda_max, and lambda_max of the shear modes is ~1e17):
+        // (K + s M) = R R^T, C = R^-1 M R^-T, C y = mu y, lambda = 1/mu - s,
+        // x = R^-T y / sqrt(mu) has x^T M x = 1.
+        let shift = (2.0 * std::f64::consts::PI * FE_SHIFT_HZ).powi(2);
+        let mut a = kmat.clone();
+        for r in 0..n {
+            for s in 0..n {
+                a[(r, s)] += shift * mmat[(r, s)];
+            }
+        }
+        let llt = a
+            .llt(faer::Side::Lower)
+            .map_err(|e| NumericalError::CheckFailed {
+                what: "wheelset FE shifted stiffness matrix",
+                detail: format!("not positive definite ({e:?})"),
+            })?;
+        let l = llt.L().to_owned();
+        let mut y = mmat.clone();
+        l.solve_lower_triangular_in_place(&mut y);
+        let mut z = y.transpose().to_owned();
+        l.solve_lower_triangular_in_place(&mut z);
+        let zs = faer::Mat::<f64>::from_fn(n, n, |r, s| 0.5 * (z[(r, s)] + z[(s, r)]));
+        let evd = zs.self_adjoint_eigen(faer::Side::Lower).map_err(|e| {
+            NumericalError::NoConvergence {
+                what: "wheelset FE eigenproblem",
+                detail: format!("{e:?}"),
+            }
+        })?;
+        // mu ascending -> lambda descending: reverse
+        let mu: Vec<f64> = (0..n).rev().map(|k| evd.S()[k]).collect();
+        if mu.iter().any(|&m| !(m > 0.0)) {
+            return Err(NumericalError::CheckFailed {
+                what: "wheelset FE eigenproblem",
+                detail: "non-positive eigenvalue of the shifted-inverse problem".into(),
+            });
+        }
+        let lam: Vec<f64> = mu.iter().map(|m| 1.0 / m - shift).collect();
+        let mut x = faer::Mat::<f64>::from_fn(n, n, |r, k| evd.U()[(r, n - 1 - k)]);
+        l.transpose().solve_upper_triangular_in_place(&mut x);
+        for k in 0..n {
+            let sc = 1.0 / mu[k].sqrt();
+            for r in 0..n {
+                x[(r, k)] *= sc;
+            }
+        }
+        if lam.len() < 2 || lam[0].abs() > RIGID_MODE_TOLERANCE * lam[1].abs() {
+            return Err(NumericalError::CheckFailed {
+                what: "wheelset FE rigid translation",
+                detail: format!(
+                    "lowest eigenvalue {:e} is not ~0 (next {:e})",
+                    lam.first().copied().unwrap_or(f64::NAN),
+                    lam.get(1).copied().unwrap_or(f64::NAN)
+                ),
+            });
+        }
+        let m_total = self.total_mass();
+        let mut modes = Vec::with_capacity(n);
+        modes.push(Mode {
+            frequency_hz: 0.0,
+            wheel_value: 1.0 / m_total.sqrt(),
+        });
+        for k in 1..n {
+            // x^T M_half x = 1; full mode = mirror, full modal mass 2 -> / sqrt 2
+            let v = x[(wheel_dof, k)] / std::f64::consts::SQRT_2;
+            modes.push(Mode {
+                frequency_hz: lam[k].max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
+                wheel_value: v.abs(),
+            });
+        }
+        Ok(modes)
+    }
+
+    // ---- transfer matrices ------------------------------------------------
+
+    /// Reference length of the scaled state, m (half axle).
+    fn lref(&self) -> f64 {
+        0.5 * self.params.axle_length_m
+    }
+
+    /// Scaled state-space matrix `A` of `dx/dxi = A x`, `xi = y / L`, for
+    /// `x = [v/L, psi, M L/EI, V L^2/EI]`.
+    fn field_matrix(&self, omega: f64) -> Mat4 {
+        let p = &self.params;
+        let l = self.lref();
+        let ei = p.young_modulus_pa * self.second_moment;
+        let kga = p.shear_coefficient * p.shear_modulus_pa * self.area;
+        let rho = p.density_kg_per_m3;
+        let w2 = omega * omega;
+        [
+            [0.0, 1.0, 0.0, ei / (kga * l * l)],
+            [0.0, 0.0, 1.0, 0.0],
+            [0.0, -rho * self.second_moment * w2 * l * l / ei, 0.0, -1.0],
+            [-rho * self.area * w2 * l.powi(4) / ei, 0.0, 0.0, 0.0],
+        ]
+    }
+
+    /// Transfer matrix of an axle segment of length `len` m (scaled state).
+    fn field_transfer(&self, omega: f64, len: f64) -> Mat4 {
+        let a = self.field_matrix(omega);
+        let s = len / self.lref();
+        let mut as_ = a;
+        for row in as_.iter_mut() {
+            for v in row.iter_mut() {
+                *v *= s;
+            }
+        }
+        expm4(&as_)
+    }
+
+    /// Jump across a rigid body (scaled state).
+    fn body_jump(&self, omega: f64, mass: f64, inertia: f64) -> Mat4 {
+        let p = &self.params;
+        let l = self.lref();
+        let ei = p.young_modulus_pa * self.second_moment;
+        let w2 = omega * omega;
+        let mut t = MAT4_IDENTITY;
+        t[3][0] = -mass * w2 * l.powi(3) / ei;
+        t[2][1] = -inertia * w2 * l / ei;
+        t
+    }
+
+    /// Transfer matrix from the left end to the centre, bodies included;
+    /// also returns the matrices at every station for mode shapes.
+    fn half_transfer(&self, omega: f64) -> Mat4 {
+        let st = self.stations();
+        let mut t = MAT4_IDENTITY;
+        for w in st.windows(2) {
+            t = mat4_mul(&self.field_transfer(omega, w[1] - w[0]), &t);
+            for b in self
+                .half_bodies
+                .iter()
+                .filter(|b| (b.y - w[1]).abs() < 1e-12)
+            {
+                t = mat4_mul(&self.body_jump(omega, b.mass, b.inertia), &t);
+            }
+        }
+        t
+    }
+
+    /// The symmetric frequency determinant: free left end (`M = V = 0`),
+    /// symmetry at the centre (`psi = 0`, `V = 0`).
+    pub fn tmm_determinant(&self, omega: f64) -> f64 {
+        let t = self.half_transfer(omega);
+        t[1][0] * t[3][1] - t[1][1] * t[3][0]
+    }
+
+    /// Symmetric modes up to `f_max` Hz by the exact transfer-matrix
+    /// frequency equation, the rigid translation first; the mode values at
+    /// the wheel come from the null vector and a Gauss-Legendre integral of
+    /// the kinetic energy along the axle.
+    ///
+    /// # Errors
+    /// [`NumericalError`] if a root cannot be refined.
+    pub fn tmm_modes(&self, f_max: f64) -> Result<Vec<Mode>, NumericalError> {
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let mut modes = vec![Mode {
+            frequency_hz: 0.0,
+            wheel_value: 1.0 / self.total_mass().sqrt(),
+        }];
+        let nsteps = (f_max / TMM_SCAN_STEP_HZ).ceil() as usize;
+        let mut f_prev = 0.5 * TMM_SCAN_STEP_HZ;
+        let mut d_prev = self.tmm_determinant(two_pi * f_prev);
+        for k in 1..=nsteps {
+            let f = 0.5 * TMM_SCAN_STEP_HZ + k as f64 * TMM_SCAN_STEP_HZ;
+            let d = self.tmm_determinant(two_pi * f);
+            if d == 0.0 || d.signum() != d_prev.signum() {
+                let root = brent_root(
+                    |ff| self.tmm_determinant(two_pi * ff),
+                    f_prev,
+                    f,
+                    1e-12 * f,
+                    "wheelset transfer-matrix frequency",
+                )?;
+                if root <= f_max {
+                    modes.push(Mode {
+                        frequency_hz: root,
+                        wheel_value: self.tmm_wheel_value(two_pi * root),
+                    });
+                }
+            }
+            f_prev = f;
+            d_prev = d;
+        }
+        Ok(modes)
+    }
+
+    /// Mass-normalised wheel value of the symmetric mode at `omega`.
+    fn tmm_wheel_value(&self, omega: f64) -> f64 {
+        let t = self.half_transfer(omega);
+        // null vector of [[t10, t11], [t30, t31]] (v0, psi0)
+        let (a, b, c, d) = (t[1][0], t[1][1], t[3][0], t[3][1]);
+        let (v0, p0) = if a.hypot(b) >= c.hypot(d) {
+            (b, -a)
+        } else {
+            (d, -c)
+        };
+        let p = &self.params;
+        let l = self.lref();
+        let rho = p.density_kg_per_m3;
+        let st = self.stations();
+        let (gx, gw) = gauss_legendre(24);
+        let mut x: [f64; 4] = [v0, p0, 0.0, 0.0];
+        let mut kinetic = 0.0; // half wheelset, per omega^2
+        let mut wheel_v = 0.0;
+        let apply = |m: &Mat4, x: &[f64; 4]| -> [f64; 4] {
+            let mut y = [0.0; 4];
+            for i in 0..4 {
+                for j in 0..4 {
+                    y[i] += m[i][j] * x[j];
+                }
+            }
+            y
+        };
+        for w in st.windows(2) {
+            let len = w[1] - w[0];
+            for (xg, wg) in gx.iter().zip(&gw) {
+                let s = 0.5 * (xg + 1.0) * len;
+                let y = apply(&self.field_transfer(omega, s), &x);
+                let v = y[0] * l;
+                let psi = y[1];
+                kinetic += 0.5
+                    * wg
+                    * len
+                    * (rho * self.area * v * v + rho * self.second_moment * psi * psi);
+            }
+            x = apply(&self.field_transfer(omega, len), &x);
+            for b in self
+                .half_bodies
+                .iter()
+                .filter(|b| (b.y - w[1]).abs() < 1e-12)
+            {
+                let v = x[0] * l;
+                kinetic += b.mass * v * v + b.inertia * x[1] * x[1];
+                if b.wheel {
+                    wheel_v = v;
+                }
+                x = apply(&self.body_jump(omega, b.mass, b.inertia), &x);
+            }
+        }
+        // full modal mass = 2 x half
+        (wheel_v / (2.0 * kinetic).sqrt()).abs()
+    }
+
+    /// FE frequencies Richardson-extrapolated from the meshes `h` and `h/2`
+    /// (`f^2 = (4 f_{h/2}^2 - f_h^2) / 3`, the shear-strain error being
+    /// O(h^2)); mode values from the finer mesh.
+    ///
+    /// # Errors
+    /// As [`Wheelset::fe_modes`].
+    pub fn fe_modes_extrapolated(&self, h: f64) -> Result<Vec<Mode>, NumericalError> {
+        let coarse = self.fe_modes(h)?;
+        let fine = self.fe_modes(0.5 * h)?;
+        Ok(fine
+            .iter()
+            .zip(&coarse)
+            .map(|(f, c)| {
+                let l2 = (4.0 * f.frequency_hz.powi(2) - c.frequency_hz.powi(2)) / 3.0;
+                Mode {
+                    frequency_hz: l2.max(0.0).sqrt(),
+                    wheel_value: f.wheel_value,
+                }
+            })
+            .collect())
+    }
+
+    /// The modal plan of this wheelset: the exact transfer-matrix modes up to
+    /// the highest frequency kept, checked against the (extrapolated) FE
+    /// model: same number of modes, frequencies within
+    /// [`crate::tolerances::WHEELSET_FE_TMM`].
+    ///
+    /// # Errors
+    /// [`Error::Numerical`] if the two methods disagree.
+    pub fn modal(&self) -> Result<WheelsetModes, Error> {
+        let f_max = self.params.max_mode_frequency_hz;
+        let h = FE_MAX_ELEMENT_LENGTH_M.min(self.params.axle_length_m / 200.0);
+        let fe = self.fe_modes_extrapolated(h)?;
+        let fe: Vec<Mode> = fe.into_iter().filter(|m| m.frequency_hz <= f_max).collect();
+        let tmm = self.tmm_modes(f_max)?;
+        check_modes_agree(&fe, &tmm)?;
+        Ok(WheelsetModes::new(
+            self.total_mass(),
+            tmm,
+            self.params.modal_damping_ratio,
+        ))
+    }
+}
+
+/// Checks that two mode lists agree (count and frequency).
+fn check_modes_agree(fe: &[Mode], tmm: &[Mode]) -> Result<(), NumericalError> {
+    if fe.len() != tmm.len() {
+        return Err(NumericalError::CheckFailed {
+            what: "wheelset modes",
+            detail: format!(
+                "FE finds {} symmetric modes, transfer matrices {}",
+                fe.len(),
+                tmm.len()
+            ),
+        });
+    }
+    for (a, b) in fe.iter().zip(tmm).skip(1) {
+        let rel = (a.frequency_hz - b.frequency_hz).abs() / b.frequency_hz;
+        if rel > crate::tolerances::WHEELSET_FE_TMM {
+            return Err(NumericalError::CheckFailed {
+                what: "wheelset modes",
+                detail: format!(
+                    "FE {} Hz vs transfer matrix {} Hz (relative {rel:e})",
+                    a.frequency_hz, b.frequency_hz
+                ),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Modal data of the wheelset at the wheel: the plan object of the wheel
+/// receptance and Green's function.
+#[derive(Debug, Clone)]
+pub struct WheelsetModes {
+    total_mass: f64,
+    modes: Vec<Mode>,
+    zeta: f64,
+}
+
+impl WheelsetModes {
+    /// Builds the plan from a mode list whose first entry is the rigid
+    /// translation (only the total mass is used for it).
+    pub fn new(total_mass: f64, modes: Vec<Mode>, zeta: f64) -> Self {
+        WheelsetModes {
+            total_mass,
+            modes,
+            zeta,
+        }
+    }
+
+    /// A rigid wheelset of total mass `m` kg (rigid translation only).
+    pub fn rigid(total_mass: f64) -> Self {
+        WheelsetModes {
+            total_mass,
+            modes: vec![Mode {
+                frequency_hz: 0.0,
+                wheel_value: 1.0 / total_mass.sqrt(),
+            }],
+            zeta: 0.0,
+        }
+    }
+
+    /// Total mass, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.total_mass
+    }
+
+    /// The modes, rigid translation first.
+    pub fn modes(&self) -> &[Mode] {
+        &self.modes
+    }
+
+    /// Modal damping ratio of the flexible modes.
+    pub fn damping_ratio(&self) -> f64 {
+        self.zeta
+    }
+
+    /// Wheel receptance `alpha_w(omega)`, m/N: displacement of one wheel per
+    /// unit pair of equal forces on both wheels,
+    /// `-2/(M_ws w^2) + sum_n 2 phi_n^2 / (w_n^2 - w^2 + 2 i zeta w_n w)`.
+    /// Singular at `omega = 0` (the free rigid translation).
+    pub fn receptance(&self, omega: f64) -> Complex64 {
+        let mut a = Complex64::new(-2.0 / (self.total_mass * omega * omega), 0.0);
+        for m in self.modes.iter().skip(1) {
+            let wn = m.omega();
+            let den = Complex64::new(wn * wn - omega * omega, 2.0 * self.zeta * wn * omega);
+            a += 2.0 * m.wheel_value * m.wheel_value / den;
+        }
+        a
+    }
+
+    /// Wheel Green's function `g_w(t)`, m/(N s): `2 t / M_ws + sum_n 2 phi_n^2
+    /// exp(-zeta w_n t) sin(w_dn t) / w_dn` for `t >= 0`, 0 before.
+    pub fn green(&self, t: f64) -> f64 {
+        if t <= 0.0 {
+            return 0.0;
+        }
+        let mut g = 2.0 * t / self.total_mass;
+        for m in self.modes.iter().skip(1) {
+            let wn = m.omega();
+            let wd = wn * (1.0 - self.zeta * self.zeta).sqrt();
+            g += 2.0 * m.wheel_value * m.wheel_value * (-self.zeta * wn * t).exp() * (wd * t).sin()
+                / wd;
+        }
+        g
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// FE (1 cm IIE elements) vs exact transfer matrix: required <= 1e-4 by the
+    /// issue; the converged mesh reaches far below.
+    const FE_TMM_FREQ_TOL: f64 = 1e-4;
+
+    #[test]
+    fn fe_matches_tmm() {
+        let ws = Wheelset::new(&WheelsetParams::default()).unwrap();
+        let fe = ws.fe_modes(0.0025).unwrap();
+        let tmm = ws.tmm_modes(5000.0).unwrap();
+        let fe: Vec<_> = fe
+            .into_iter()
+            .filter(|m| m.frequency_hz <= 5000.0)
+            .collect();
+        assert_eq!(fe.len(), tmm.len());
+        for (a, b) in fe.iter().zip(&tmm) {
+            eprintln!(
+                "{:10.3} {:10.3}  {:.6e} {:.6e}",
+                a.frequency_hz, b.frequency_hz, a.wheel_value, b.wheel_value
+            );
+        }
+        for (a, b) in fe.iter().zip(&tmm).skip(1) {
+            assert!((a.frequency_hz - b.frequency_hz).abs() < FE_TMM_FREQ_TOL * b.frequency_hz);
+        }
+    }
+}

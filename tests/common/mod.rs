@@ -1,0 +1,97 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+use wheelrail::params::Config;
+
+/// The crate root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A reference-data TOML file, parsed.
+pub fn reference(name: &str) -> toml::Table {
+    let path = root().join("reference-data").join(name);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    toml::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// `table[a][b]...` as f64.
+pub fn num(t: &toml::Table, path: &[&str]) -> f64 {
+    let mut v = t
+        .get(path[0])
+        .unwrap_or_else(|| panic!("missing {}", path[0]));
+    for k in &path[1..] {
+        v = v
+            .get(k)
+            .unwrap_or_else(|| panic!("missing {k} in {path:?}"));
+    }
+    v.as_float()
+        .or_else(|| v.as_integer().map(|i| i as f64))
+        .unwrap_or_else(|| panic!("{path:?} is not a number"))
+}
+
+/// `table[a][b]...` as a list of f64.
+pub fn nums(t: &toml::Table, path: &[&str]) -> Vec<f64> {
+    let mut v = t
+        .get(path[0])
+        .unwrap_or_else(|| panic!("missing {}", path[0]));
+    for k in &path[1..] {
+        v = v
+            .get(k)
+            .unwrap_or_else(|| panic!("missing {k} in {path:?}"));
+    }
+    v.as_array()
+        .unwrap_or_else(|| panic!("{path:?} is not a list"))
+        .iter()
+        .map(|x| {
+            x.as_float()
+                .or_else(|| x.as_integer().map(|i| i as f64))
+                .unwrap()
+        })
+        .collect()
+}
+
+/// Relative difference `|a - b| / |b|`.
+pub fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+/// The default configuration with one numeric key replaced, through the TOML
+/// form (so any key of the table can be set by its path). `body` selects the
+/// body for `wheelset.bodies.*` keys. Returns the TOML text.
+pub fn config_text_with(path: &str, body: Option<usize>, value: f64) -> String {
+    let cfg = Config::default();
+    let mut table: toml::Table = toml::from_str(&toml::to_string(&cfg).unwrap()).unwrap();
+    let parts: Vec<&str> = path.split('.').collect();
+    let v = toml::Value::Float(value);
+    if parts.len() == 3 {
+        let bodies = table["wheelset"]["bodies"].as_array().unwrap().clone();
+        let mut bodies = bodies;
+        let i = body.unwrap_or(0);
+        bodies[i].as_table_mut().unwrap().insert(parts[2].into(), v);
+        table
+            .get_mut("wheelset")
+            .unwrap()
+            .as_table_mut()
+            .unwrap()
+            .insert("bodies".into(), toml::Value::Array(bodies));
+    } else {
+        let sec = table
+            .entry(parts[0].to_string())
+            .or_insert(toml::Value::Table(Default::default()));
+        let sec = sec.as_table_mut().unwrap();
+        if parts[0] == "contact"
+            && parts[1] != "static_load_n"
+            && parts[1] != "hertz_constant_n_per_m1_5"
+        {
+            // geometry keys replace the constant
+            sec.remove("hertz_constant_n_per_m1_5");
+            sec.insert("wheel_radius_m".into(), toml::Value::Float(0.46));
+            sec.insert("rail_crown_radius_m".into(), toml::Value::Float(0.30));
+        }
+        sec.insert(parts[1].into(), v);
+    }
+    toml::to_string(&table).unwrap()
+}
