@@ -49,3 +49,50 @@ pub fn receptance_point(system: &System, f_hz: f64, v: f64) -> Result<Receptance
         force_per_roughness: force_per_roughness(wheel, rail, k_h),
     })
 }
+
+/// Lowest frequency of the contact-resonance search, Hz.
+pub const RESONANCE_SEARCH_MIN_HZ: f64 = 10.0;
+/// Highest frequency of the contact-resonance search, Hz.
+pub const RESONANCE_SEARCH_MAX_HZ: f64 = 5000.0;
+
+/// The frequency (Hz) of the largest `|dQ/r|` at velocity `v` over the band
+/// `[f1, f2]` Hz: a scan on a logarithmic grid of 400 points brackets the
+/// largest sample, golden-section search refines it to 1e-9 relative.
+///
+/// # Errors
+/// As [`receptance_point`].
+pub fn peak_in_band(system: &System, v: f64, f1: f64, f2: f64) -> Result<(f64, f64), Error> {
+    let mut err: Option<Error> = None;
+    let mut value = |lf: f64| -> f64 {
+        match receptance_point(system, lf.exp(), v) {
+            Ok(p) => p.force_per_roughness.norm(),
+            Err(e) => {
+                err.get_or_insert(e);
+                f64::NAN
+            }
+        }
+    };
+    let res = crate::numerics::bracketed_max(
+        &mut value,
+        f1.ln(),
+        f2.ln(),
+        400,
+        1e-9,
+        "force-transfer peak",
+    );
+    if let Some(e) = err {
+        return Err(e);
+    }
+    let (lf, v) = res?;
+    Ok((lf.exp(), v))
+}
+
+/// The contact resonance at velocity `v`: the peak of `|dQ/r|` between
+/// [`RESONANCE_SEARCH_MIN_HZ`] and [`RESONANCE_SEARCH_MAX_HZ`], Hz. It sets
+/// the time-step rule of the time-domain solver.
+///
+/// # Errors
+/// As [`receptance_point`].
+pub fn contact_resonance_hz(system: &System, v: f64) -> Result<f64, Error> {
+    Ok(peak_in_band(system, v, RESONANCE_SEARCH_MIN_HZ, RESONANCE_SEARCH_MAX_HZ)?.0)
+}

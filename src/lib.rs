@@ -4,13 +4,18 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod contact;
+pub mod convolution;
 pub mod error;
 pub mod frequency;
+pub mod green;
+pub mod metrics;
 pub mod numerics;
+pub mod output;
 pub mod params;
 pub mod poly;
 pub mod quad;
 pub mod schema;
+pub mod solver;
 pub mod system;
 pub mod tolerances;
 pub mod track;

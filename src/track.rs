@@ -59,6 +59,8 @@ pub trait TrackModel: Send + Sync {
         num: &mut Vec<Complex64>,
         den: &mut Vec<Complex64>,
     );
+    /// Highest cut-on frequency (free waves at `k = 0`), Hz.
+    fn highest_cut_on_hz(&self) -> f64;
     /// Number of roots of the denominator in the upper half plane below the
     /// critical speed (half its degree).
     fn upper_roots(&self) -> usize;
@@ -374,6 +376,9 @@ impl TrackModel for SlabTrack {
     fn upper_roots(&self) -> usize {
         4
     }
+    fn highest_cut_on_hz(&self) -> f64 {
+        self.cut_on_frequencies_hz()[1]
+    }
 
     fn flexibility(&self, k: Complex64, w: Complex64) -> Complex64 {
         let p = &self.p;
@@ -518,6 +523,9 @@ impl TrackModel for WinklerBeam {
     }
     fn upper_roots(&self) -> usize {
         2
+    }
+    fn highest_cut_on_hz(&self) -> f64 {
+        (self.k / self.m).sqrt() / (2.0 * std::f64::consts::PI)
     }
     fn flexibility(&self, k: Complex64, w: Complex64) -> Complex64 {
         1.0 / (self.ei * k * k * k * k - self.m * w * w + self.k + I * w * self.c)

@@ -5,6 +5,7 @@
 //! failure (numerical, I/O, a failed validation case).
 
 mod models;
+mod run;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -55,12 +56,29 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         config: Option<PathBuf>,
         /// Velocity of the wheelset, m/s.
-        #[arg(long, value_name = "V")]
+        #[arg(long, value_name = "V", allow_hyphen_values = true)]
         velocity: String,
         /// Frequencies seen by the moving wheel, Hz, comma-separated.
         #[arg(long, value_name = "F1,F2,...")]
         freq: String,
         /// Print JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// One non-linear time-domain run (defaults: the reference case 84 m/s, 30 um / 80 mm).
+    Run {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Velocity, m/s (overrides excitation.velocity_m_per_s).
+        #[arg(long, value_name = "V", allow_hyphen_values = true)]
+        velocity: Option<String>,
+        #[command(flatten)]
+        case: run::CaseFlags,
+        /// Write time_history.csv and summary.json into this directory.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Print the summary as JSON on stdout.
         #[arg(long)]
         json: bool,
     },
@@ -91,7 +109,6 @@ pub fn parse_number(flag: &str, text: &str) -> Result<f64, UsageError> {
 }
 
 /// Parses a flag value with the range of a configuration key.
-#[allow(dead_code)] // used by `run` (next commit)
 pub fn parse_as_key(flag: &str, text: &str, key: &str) -> anyhow::Result<f64> {
     let v = parse_number(flag, text)?;
     Ok(wheelrail::params::check(key, key, v).map_err(|e| e.with_parameter(flag))?)
@@ -164,6 +181,13 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             let cfg = load_config(&config)?;
             models::receptance(&cfg, &velocity, &freq, json)
         }
+        Command::Run {
+            config,
+            velocity,
+            case,
+            out,
+            json,
+        } => run::run_command(load_config(&config)?, velocity, &case, out, json),
         Command::CriticalSpeed { config, json } => {
             models::critical_speed(&load_config(&config)?, json)
         }

@@ -1,0 +1,591 @@
+//! Green's functions of the wheel and of the rail at the moving contact,
+//! and their convolution weights for a force that is piecewise linear
+//! between time steps (MODEL.md §5).
+//!
+//! With the force `q(t) = sum_j q_j L(t/dt - j)` (`L` the unit hat of
+//! half-width `dt`), the displacement at step `n` is `sum_j w_{n-j} q_j` with
+//! the exact weights
+//!
+//! `w_m = int g(s) L(s/dt - m) ds = (1/2pi) int alpha(W) dt S(W) e^{i W m dt} dW`,
+//! `S(W) = sinc^2(W dt / 2)`,
+//!
+//! (`w_0` uses the half hat `[0, dt]` because `g = 0` before the impulse).
+//!
+//! - **Wheel** ([`wheel_weights`]): closed form per mode — the modal Green's
+//!   function `2 phi^2 e^{-zeta w t} sin(w_d t) / w_d` and the rigid
+//!   translation `2 t / M_ws` integrate exactly against the hat.
+//! - **Rail** ([`TrackGreen`]): `alpha_r = alpha_A + alpha_B`, where
+//!   `alpha_A(W) = sqrt(2) / (4 EI^(1/4) m^(3/4)) (i W + gamma)^(-3/2)` is the
+//!   free-rail receptance at the shifted frequency `W - i gamma`, whose Green's
+//!   function `g_A(t) = e^{-gamma t} sqrt(t) / (sqrt(2 pi) (EI m^3)^(1/4))`
+//!   carries the `sqrt(t)` start of `g_r` exactly (the tail treated
+//!   analytically); `gamma = c_1 / (2 m_1)` also cancels the pad-damping term
+//!   of the high-frequency expansion, so `alpha_B = alpha_r - alpha_A` falls
+//!   like `W^(-5/2)`. The weights of `g_A` are integrated in the time domain
+//!   (Gauss-Legendre, `s = dt u^2` on the first step); those of `g_B` come
+//!   from one inverse real FFT of `sum_p alpha_B(W_p) S(W_p)` (the aliases
+//!   `W_p = W + 2 pi p / dt` folded in), with `alpha_B` evaluated exactly on
+//!   the uniform frequency grid up to [`GreenOptions::exact_up_to_hz`] and
+//!   interpolated above it from exact values on a geometric grid (it is a
+//!   smooth power law there). The FFT period is doubled until the kernel has
+//!   decayed in its second half.
+
+use std::sync::Arc;
+
+use num_complex::Complex64;
+use realfft::RealFftPlanner;
+
+use crate::error::{Error, NumericalError};
+use crate::numerics::gauss_legendre;
+use crate::track::{MovingReceptance, TrackModel};
+use crate::wheelset::WheelsetModes;
+
+const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+
+/// `(sin(x)/x)^2`, accurate near 0.
+#[inline]
+pub fn sinc2(x: f64) -> f64 {
+    if x.abs() < 1e-4 {
+        1.0 - x * x / 3.0
+    } else {
+        let s = x.sin() / x;
+        s * s
+    }
+}
+
+/// `(e^x - 1 - x) / x^2`, accurate near 0.
+fn phi2(x: Complex64) -> Complex64 {
+    if x.norm() < 0.1 {
+        // 1/2 + x/6 + x^2/24 + ...: 12 terms reach 1e-17 for |x| < 0.1
+        let mut term = Complex64::new(0.5, 0.0);
+        let mut sum = term;
+        for k in 3..15 {
+            term = term * x / k as f64;
+            sum += term;
+        }
+        sum
+    } else {
+        (x.exp() - 1.0 - x) / (x * x)
+    }
+}
+
+/// Convolution weights of the wheel Green's function `g_w` for the time
+/// step `dt` (s), `n` weights, m/N: exact integrals of every modal term and
+/// of the rigid translation against the hat functions.
+pub fn wheel_weights(modes: &WheelsetModes, dt: f64, n: usize) -> Vec<f64> {
+    let mut w = vec![0.0; n];
+    if n == 0 {
+        return w;
+    }
+    // rigid translation g = 2 t / M: w_0 = dt^2 / (3 M), w_m = 2 m dt^2 / M
+    let m_tot = modes.total_mass();
+    w[0] = dt * dt / (3.0 * m_tot);
+    for (m, wm) in w.iter_mut().enumerate().skip(1) {
+        *wm = 2.0 * m as f64 * dt * dt / m_tot;
+    }
+    let zeta = modes.damping_ratio();
+    for mode in modes.modes().iter().skip(1) {
+        let wn = mode.omega();
+        let wd = wn * (1.0 - zeta * zeta).sqrt();
+        let amp = 2.0 * mode.wheel_value * mode.wheel_value / wd;
+        let lam = Complex64::new(-zeta * wn, wd);
+        let x = lam * dt;
+        w[0] += amp * (dt * phi2(x)).im;
+        // m >= 1: e^{lam m dt} dt 4 sinh^2(x/2) / x^2
+        let sh = (x * 0.5).sinh();
+        let factor = dt * 4.0 * sh * sh / (x * x);
+        let z = x.exp();
+        let mut zm = z;
+        for (m, wm) in w.iter_mut().enumerate().skip(1) {
+            if m % 64 == 0 {
+                // refresh the recurrence from the exact power
+                zm = (x * m as f64).exp();
+            }
+            *wm += amp * (zm * factor).im;
+            zm *= z;
+        }
+    }
+    w
+}
+
+/// Settings of the track Green's function computation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GreenOptions {
+    /// `alpha_r` is evaluated exactly on the FFT grid up to this frequency
+    /// (Hz) or four times the highest cut-on frequency of the track, whichever
+    /// is higher; above it from the geometric-grid interpolant.
+    pub exact_up_to_hz: f64,
+    /// Points per octave of the geometric grid above `exact_up_to_hz`.
+    pub points_per_octave: usize,
+    /// Aliases `p = 1..=aliases` (each sign) folded into the spectrum.
+    pub aliases: usize,
+    /// Initial FFT period, s.
+    pub initial_window_s: f64,
+    /// The kernel's largest value in the second half of the FFT period must
+    /// be below this fraction of its largest value.
+    pub tail_tolerance: f64,
+    /// Largest FFT size.
+    pub max_fft_len: usize,
+    /// Also compute the point values `g_r(t_m)` (for plots and checks; one
+    /// more spectrum and FFT).
+    pub point_values: bool,
+}
+
+impl Default for GreenOptions {
+    fn default() -> Self {
+        GreenOptions {
+            exact_up_to_hz: 3000.0,
+            points_per_octave: 32,
+            aliases: 1,
+            initial_window_s: 1.0,
+            tail_tolerance: 1e-8,
+            max_fft_len: 1 << 23,
+            point_values: false,
+        }
+    }
+}
+
+/// Diagnostics of a track Green's function computation.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GreenDiagnostics {
+    /// FFT period finally used, s.
+    pub window_s: f64,
+    /// Largest |w| in the second half of the period relative to max |w|.
+    pub tail_ratio: f64,
+    /// Exact evaluations of `alpha_r`.
+    pub receptance_evaluations: usize,
+    /// Decay rate `gamma` of the analytic part, 1/s.
+    pub gamma_per_s: f64,
+    /// Worst relative error of the high-frequency interpolant of `alpha_r`
+    /// at its check points.
+    pub interpolation_error: f64,
+}
+
+/// The track Green's function at the moving contact for one velocity and
+/// time step: convolution weights (m/N) ready for the march.
+#[derive(Debug, Clone)]
+pub struct TrackGreen {
+    dt: f64,
+    v: f64,
+    weights: Vec<f64>,
+    /// `g_B` point values at `t_m` (m/(N s)) on the same grid.
+    gb_points: Vec<f64>,
+    gamma: f64,
+    c_g: f64,
+    diagnostics: GreenDiagnostics,
+}
+
+/// Smallest decay rate of the analytic part, 1/s (when the rail damping is
+/// very light, `g_A` must still decay within the FFT window).
+const MIN_GAMMA: f64 = 100.0;
+
+/// The interpolant of `alpha_r` above the exact band must reproduce exact
+/// values between its nodes to this (relative); measured ~1e-9 on the
+/// default track with 32 points per octave.
+pub const INTERPOLATION_TOLERANCE: f64 = 1e-6;
+
+impl TrackGreen {
+    /// Computes the weights `w_0 .. w_{n-1}` of `g_r(t; V)` for the step `dt`.
+    ///
+    /// # Errors
+    /// [`Error::Parameter`] for `V >= V_cr`; [`Error::Numerical`] if a
+    /// receptance evaluation fails, the high-frequency interpolant misses
+    /// its check, or the kernel does not decay within
+    /// [`GreenOptions::max_fft_len`] steps.
+    pub fn new<T: TrackModel + ?Sized>(
+        track: &T,
+        v: f64,
+        dt: f64,
+        n: usize,
+        opts: &GreenOptions,
+    ) -> Result<Self, Error> {
+        let ei = track.rail_bending_stiffness();
+        let m = track.rail_mass();
+        let gamma = (track.rail_damping() / (2.0 * m)).max(MIN_GAMMA);
+        let c_a = std::f64::consts::SQRT_2 / (4.0 * ei.powf(0.25) * m.powf(0.75));
+        let c_g = 1.0 / ((TWO_PI).sqrt() * (ei * m * m * m).powf(0.25));
+        // (gamma + i w)^(-p/2) without powf: z^-1.5 = 1/(z sqrt z), z^-2.5 = 1/(z^2 sqrt z)
+        let alpha_a = |w: f64| {
+            let z = Complex64::new(gamma, w);
+            c_a / (z * z.sqrt())
+        };
+
+        // analytic part, time domain
+        let mut weights = analytic_weights(c_g, gamma, dt, n);
+
+        let mut rx = MovingReceptance::new(track, v)?;
+        let nyquist = std::f64::consts::PI / dt;
+        let mut evals = 0usize;
+        // geometric grid of y = alpha_B (gamma + i w)^(5/2) above the exact band
+        let w_u = (TWO_PI * opts.exact_up_to_hz.max(4.0 * track.highest_cut_on_hz())).min(nyquist);
+        let w_top = nyquist * (2 * opts.aliases + 1) as f64 * 1.01;
+        let h_ln = std::f64::consts::LN_2 / opts.points_per_octave as f64;
+        let ln0 = w_u.ln() - 2.0 * h_ln;
+        let npts = ((w_top.ln() + 2.0 * h_ln - ln0) / h_ln).ceil() as usize + 1;
+        let mut geo_y = Vec::with_capacity(npts);
+        for j in 0..npts {
+            let w = (ln0 + h_ln * j as f64).exp();
+            let z = Complex64::new(gamma, w);
+            let ab = rx.evaluate(w)? - alpha_a(w);
+            evals += 1;
+            geo_y.push(ab * z * z * z.sqrt());
+        }
+        let interp = |w: f64| -> Complex64 {
+            // alpha_B at w >= w_u from the 4-point Lagrange interpolant in ln w
+            let x = (w.ln() - ln0) / h_ln;
+            let i0 = ((x.floor() as isize) - 1).clamp(0, npts as isize - 4) as usize;
+            let t = x - i0 as f64;
+            // weights of the cubic through nodes 0, 1, 2, 3 at t
+            let l0 = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0;
+            let l1 = t * (t - 2.0) * (t - 3.0) / 2.0;
+            let l2 = -t * (t - 1.0) * (t - 3.0) / 2.0;
+            let l3 = t * (t - 1.0) * (t - 2.0) / 6.0;
+            let y = geo_y[i0] * l0 + geo_y[i0 + 1] * l1 + geo_y[i0 + 2] * l2 + geo_y[i0 + 3] * l3;
+            let z = Complex64::new(gamma, w);
+            y / (z * z * z.sqrt())
+        };
+        // the interpolant is checked against exact values between its nodes
+        let mut worst_interp: f64 = 0.0;
+        for j in (2..npts - 3).step_by((npts / 12).max(1)) {
+            let w = (ln0 + h_ln * (j as f64 + 0.5)).exp();
+            let exact = rx.evaluate(w)?;
+            evals += 1;
+            let err = (interp(w) + alpha_a(w) - exact).norm() / exact.norm();
+            worst_interp = worst_interp.max(err);
+        }
+        if !(worst_interp <= INTERPOLATION_TOLERANCE) {
+            return Err(NumericalError::CheckFailed {
+                what: "track Green's function (high-frequency interpolant)",
+                detail: format!("relative error {worst_interp:e} > {INTERPOLATION_TOLERANCE:e}"),
+            }
+            .into());
+        }
+
+        let mut fft_len = ((opts.initial_window_s / dt).ceil() as usize)
+            .next_power_of_two()
+            .max(4096);
+        let mut planner = RealFftPlanner::<f64>::new();
+        // exact alpha_B on the uniform grid k dw, k dw <= w_u; kept across doublings
+        let mut exact: Vec<Complex64> = Vec::new();
+        let period_w = TWO_PI / dt;
+        loop {
+            let dw = TWO_PI / (fft_len as f64 * dt);
+            let half = fft_len / 2;
+            let k_u = ((w_u / dw).floor() as usize).min(half);
+            // refine the exact grid: old entries are the even ones of the new grid
+            let mut fresh = vec![Complex64::new(0.0, 0.0); k_u + 1];
+            let mut rxu = MovingReceptance::new(track, v)?;
+            for (k, a) in fresh.iter_mut().enumerate() {
+                if k % 2 == 0 && !exact.is_empty() && k / 2 < exact.len() {
+                    *a = exact[k / 2];
+                } else {
+                    let w = k as f64 * dw;
+                    *a = rxu.evaluate(w)? - alpha_a(w);
+                    evals += 1;
+                }
+            }
+            exact = fresh;
+            let ab_at = |w: f64| -> Complex64 {
+                let aw = w.abs();
+                let k = (aw / dw).round() as usize;
+                let val = if k <= k_u && (aw - k as f64 * dw).abs() <= 1e-9 * dw {
+                    exact[k]
+                } else {
+                    interp(aw)
+                };
+                if w < 0.0 {
+                    val.conj()
+                } else {
+                    val
+                }
+            };
+            let spectrum = |with_hat: bool| -> Vec<Complex64> {
+                let mut spec = vec![Complex64::new(0.0, 0.0); half + 1];
+                for (k, sk) in spec.iter_mut().enumerate() {
+                    let w0 = k as f64 * dw;
+                    let hat = |w: f64| if with_hat { sinc2(0.5 * w * dt) } else { 1.0 };
+                    let mut sum = ab_at(w0) * hat(w0);
+                    for p in 1..=opts.aliases {
+                        for sgn in [-1.0, 1.0] {
+                            let w = w0 + sgn * p as f64 * period_w;
+                            sum += ab_at(w) * hat(w);
+                        }
+                    }
+                    *sk = sum;
+                }
+                spec[0].im = 0.0;
+                spec[half].im = 0.0;
+                spec
+            };
+            let mut inverse = |mut spec: Vec<Complex64>| -> Result<Vec<f64>, NumericalError> {
+                let inv = planner.plan_fft_inverse(fft_len);
+                let mut out = vec![0.0; fft_len];
+                inv.process(&mut spec, &mut out)
+                    .map_err(|e| NumericalError::CheckFailed {
+                        what: "track Green's function FFT",
+                        detail: format!("{e}"),
+                    })?;
+                // w_B,m = (1/M) sum_k W_k e^{2 pi i k m / M}
+                let scale = 1.0 / fft_len as f64;
+                out.iter_mut().for_each(|x| *x *= scale);
+                Ok(out)
+            };
+            let out_s = inverse(spectrum(true))?;
+            let wmax = weights
+                .iter()
+                .zip(&out_s)
+                .map(|(a, b)| (a + b).abs())
+                .fold(0.0, f64::max);
+            let tail = out_s[half..].iter().map(|x| x.abs()).fold(0.0, f64::max);
+            let tail_ratio = if wmax > 0.0 { tail / wmax } else { 0.0 };
+            let enough = tail_ratio <= opts.tail_tolerance || half >= 2 * n;
+            if !enough && fft_len < opts.max_fft_len {
+                fft_len *= 2;
+                continue;
+            }
+            if !enough {
+                return Err(NumericalError::CheckFailed {
+                    what: "track Green's function",
+                    detail: format!(
+                        "the kernel has not decayed within {} s (tail {tail_ratio:e} of its peak): the track damping is too light for this model",
+                        fft_len as f64 * dt
+                    ),
+                }
+                .into());
+            }
+            let used = n.min(half);
+            for (wm, b) in weights.iter_mut().zip(&out_s).take(used) {
+                *wm += b;
+            }
+            // point values of g_B (no hat): g_B(t_m) = w / dt
+            let gb_points = if opts.point_values {
+                let out_p = inverse(spectrum(false))?;
+                out_p[..used].iter().map(|x| x / dt).collect()
+            } else {
+                Vec::new()
+            };
+            return Ok(TrackGreen {
+                dt,
+                v,
+                weights,
+                gb_points,
+                gamma,
+                c_g,
+                diagnostics: GreenDiagnostics {
+                    window_s: fft_len as f64 * dt,
+                    tail_ratio,
+                    receptance_evaluations: evals,
+                    gamma_per_s: gamma,
+                    interpolation_error: worst_interp,
+                },
+            });
+        }
+    }
+
+    /// The weights `w_0 .. w_{n-1}`, m/N.
+    pub fn weights(&self) -> &[f64] {
+        &self.weights
+    }
+
+    /// Time step, s.
+    pub fn time_step(&self) -> f64 {
+        self.dt
+    }
+
+    /// Velocity, m/s.
+    pub fn velocity(&self) -> f64 {
+        self.v
+    }
+
+    /// `g_r(t_m; V)` at the grid points `t_m = m dt` (m/(N s)), from the
+    /// analytic part and the FFT of `alpha_B` (no hat smoothing), for
+    /// plots and checks; empty unless [`GreenOptions::point_values`] was set.
+    pub fn point_values(&self) -> Vec<f64> {
+        self.gb_points
+            .iter()
+            .enumerate()
+            .map(|(m, gb)| {
+                let t = m as f64 * self.dt;
+                self.c_g * (-self.gamma * t).exp() * t.sqrt() + gb
+            })
+            .collect()
+    }
+
+    /// The analytic part `g_A(t)`, m/(N s).
+    pub fn analytic_part(&self, t: f64) -> f64 {
+        if t <= 0.0 {
+            0.0
+        } else {
+            self.c_g * (-self.gamma * t).exp() * t.sqrt()
+        }
+    }
+
+    /// Diagnostics of the computation.
+    pub fn diagnostics(&self) -> GreenDiagnostics {
+        self.diagnostics
+    }
+}
+
+/// Weights of `g_A(t) = c_g e^{-gamma t} sqrt(t)` against the hats, by
+/// 8-point Gauss-Legendre on each half of the hat (`s = dt u^2` on `[0, dt]`
+/// to absorb the square root); zero once below 1e-18 of the peak.
+fn analytic_weights(c_g: f64, gamma: f64, dt: f64, n: usize) -> Vec<f64> {
+    let (gx, gw) = gauss_legendre(8);
+    let g = |s: f64| c_g * (-gamma * s).exp() * s.sqrt();
+    // integral of g(s) * (linear weight) over [a, b]
+    let seg = |a: f64, b: f64, hat: &dyn Fn(f64) -> f64| -> f64 {
+        let (c, h) = (0.5 * (a + b), 0.5 * (b - a));
+        gx.iter()
+            .zip(&gw)
+            .map(|(x, w)| w * h * g(c + h * x) * hat(c + h * x))
+            .sum()
+    };
+    let first = |hat: &dyn Fn(f64) -> f64| -> f64 {
+        // [0, dt] with s = dt u^2, ds = 2 dt u du
+        gx.iter()
+            .zip(&gw)
+            .map(|(x, w)| {
+                let u = 0.5 * (x + 1.0);
+                let s = dt * u * u;
+                0.5 * w * g(s) * hat(s) * 2.0 * dt * u
+            })
+            .sum()
+    };
+    let mut out = vec![0.0; n];
+    if n == 0 {
+        return out;
+    }
+    out[0] = first(&|s| 1.0 - s / dt);
+    let mut peak: f64 = out[0].abs();
+    for (m, o) in out.iter_mut().enumerate().skip(1) {
+        let tm = m as f64 * dt;
+        let left = if m == 1 {
+            first(&|s| s / dt)
+        } else {
+            seg(tm - dt, tm, &|s| 1.0 - (tm - s) / dt)
+        };
+        let right = seg(tm, tm + dt, &|s| 1.0 - (s - tm) / dt);
+        *o = left + right;
+        peak = peak.max(o.abs());
+        if o.abs() < 1e-18 * peak && gamma * tm > 10.0 {
+            break;
+        }
+    }
+    out
+}
+
+/// The convolution kernels of one run: wheel and rail weights and their
+/// sum (the combined kernel of the march). Shared read-only between runs.
+#[derive(Debug, Clone)]
+pub struct Kernels {
+    /// Time step, s.
+    pub dt: f64,
+    /// Wheel weights, m/N.
+    pub wheel: Arc<Vec<f64>>,
+    /// Rail weights, m/N.
+    pub rail: Arc<Vec<f64>>,
+    /// `wheel + rail`, m/N.
+    pub combined: Arc<Vec<f64>>,
+    /// Diagnostics of the rail kernel.
+    pub rail_diagnostics: GreenDiagnostics,
+}
+
+impl Kernels {
+    /// Builds both kernels for `n` steps of `dt` at velocity `v`.
+    ///
+    /// # Errors
+    /// As [`TrackGreen::new`].
+    pub fn new<T: TrackModel + ?Sized>(
+        modes: &WheelsetModes,
+        track: &T,
+        v: f64,
+        dt: f64,
+        n: usize,
+        opts: &GreenOptions,
+    ) -> Result<Self, Error> {
+        let wheel = wheel_weights(modes, dt, n);
+        let tg = TrackGreen::new(track, v, dt, n, opts)?;
+        let rail = tg.weights().to_vec();
+        let combined: Vec<f64> = wheel.iter().zip(&rail).map(|(a, b)| a + b).collect();
+        Ok(Kernels {
+            dt,
+            wheel: Arc::new(wheel),
+            rail: Arc::new(rail),
+            combined: Arc::new(combined),
+            rail_diagnostics: tg.diagnostics(),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::TrackParams;
+    use crate::track::SlabTrack;
+
+    #[test]
+    fn explore_track_green() {
+        let t = SlabTrack::new(&TrackParams::default()).unwrap();
+        let dt = 4e-6;
+        let n = 1 << 16;
+        let base = TrackGreen::new(
+            &t,
+            84.0,
+            dt,
+            n,
+            &GreenOptions {
+                aliases: 8,
+                ..GreenOptions::default()
+            },
+        )
+        .unwrap();
+        let peak = base.weights().iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        for opts in [
+            GreenOptions {
+                aliases: 0,
+                ..GreenOptions::default()
+            },
+            GreenOptions {
+                aliases: 1,
+                ..GreenOptions::default()
+            },
+            GreenOptions {
+                aliases: 3,
+                ..GreenOptions::default()
+            },
+            GreenOptions {
+                aliases: 1,
+                tail_tolerance: 1e-8,
+                ..GreenOptions::default()
+            },
+            GreenOptions {
+                aliases: 1,
+                exact_up_to_hz: 1500.0,
+                ..GreenOptions::default()
+            },
+            GreenOptions {
+                aliases: 1,
+                points_per_octave: 16,
+                ..GreenOptions::default()
+            },
+        ] {
+            let start = std::time::Instant::now();
+            let g = TrackGreen::new(&t, 84.0, dt, n, &opts).unwrap();
+            let el = start.elapsed().as_secs_f64();
+            let d = g
+                .weights()
+                .iter()
+                .zip(base.weights())
+                .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()))
+                / peak;
+            eprintln!(
+                "P={} tail={:e} fu={} ppo={}: {el:.3}s {:?}: max diff {d:e}",
+                opts.aliases,
+                opts.tail_tolerance,
+                opts.exact_up_to_hz,
+                opts.points_per_octave,
+                g.diagnostics()
+            );
+        }
+    }
+}

@@ -1,0 +1,343 @@
+//! Steady state and results of a time history (MODEL.md §7).
+//!
+//! The record is cut into corrugation cycles `[c T, (c+1) T)`, `T = lambda / V`.
+//! Per cycle the force extrema are refined between samples by a local
+//! quartic through the five samples around the discrete extremum. The
+//! steady state starts at the first cycle from which **every** later cycle's
+//! extrema differ from the last cycle's by at most `tol * Q0` (this bounds
+//! both the cycle-to-cycle change and the drift over the whole tail). The
+//! results are taken over the whole cycles from there to the end:
+//! `Q_max`, `Q_min` (0 when the wheel leaves the rail), the asymmetry ratio
+//! `(Q_max - Q0) / (Q0 - Q_min)`, the dynamic force amplitude
+//! `(Q_max - Q_min) / 2`, mean and amplitude of `z_w`, `z_r`, the fraction
+//! of time in loss of contact, and the least-squares Fourier fundamentals
+//! (phasors for `Re{A e^{i Omega t}}`) of `Q - Q0`, `z_w`, `z_r`.
+
+use num_complex::Complex64;
+use serde::Serialize;
+
+use crate::error::{fmt_value, ParameterError};
+
+/// Whole steady cycles demanded after the transient.
+pub const MIN_STEADY_CYCLES: usize = 8;
+
+/// Harmonics fitted by least squares for the fundamentals and means.
+const FIT_HARMONICS: usize = 8;
+/// The fit uses the last this many steady cycles (the steady window is
+/// periodic to within the tolerance; more cycles add cost, not accuracy).
+const FIT_CYCLES: usize = 64;
+
+/// Extremum of a sampled signal near sample `i` by the quartic through
+/// samples `i-2 ..= i+2` (clamped to the record): returns the extreme value.
+fn refine_extremum(y: &[f64], i: usize, maximum: bool) -> f64 {
+    if y.len() < 5 {
+        return y[i];
+    }
+    let c = i.clamp(2, y.len() - 3);
+    let p = [y[c - 2], y[c - 1], y[c], y[c + 1], y[c + 2]];
+    // quartic in s = index - c through s = -2..2; derivative zero by Newton
+    // coefficients of P(s) = a0 + a1 s + a2 s^2 + a3 s^3 + a4 s^4
+    let a0 = p[2];
+    let a1 = (p[0] - 8.0 * p[1] + 8.0 * p[3] - p[4]) / 12.0;
+    let a2 = (-p[0] + 16.0 * p[1] - 30.0 * p[2] + 16.0 * p[3] - p[4]) / 24.0;
+    let a3 = (-p[0] + 2.0 * p[1] - 2.0 * p[3] + p[4]) / 12.0;
+    let a4 = (p[0] - 4.0 * p[1] + 6.0 * p[2] - 4.0 * p[3] + p[4]) / 24.0;
+    let val = |s: f64| a0 + s * (a1 + s * (a2 + s * (a3 + s * a4)));
+    let mut s = (i as f64 - c as f64).clamp(-1.0, 1.0);
+    for _ in 0..20 {
+        let d1 = a1 + s * (2.0 * a2 + s * (3.0 * a3 + s * 4.0 * a4));
+        let d2 = 2.0 * a2 + s * (6.0 * a3 + s * 12.0 * a4);
+        if d2 == 0.0 {
+            break;
+        }
+        let step = d1 / d2;
+        s -= step;
+        if step.abs() < 1e-14 {
+            break;
+        }
+    }
+    let refined = val(s.clamp(-1.0, 1.0));
+    let sample = y[i];
+    // the interpolant may not move the extremum the wrong way or by more than
+    // a sample spacing; fall back to the sample then
+    if !refined.is_finite()
+        || s.abs() > 1.0
+        || (maximum && refined < sample)
+        || (!maximum && refined > sample)
+    {
+        sample
+    } else {
+        refined
+    }
+}
+
+/// Least-squares fit of `y = c0 + sum_k (a_k cos k w t + b_k sin k w t)`;
+/// returns `c0` and the phasors `A_k = a_k - i b_k` (`y ~ Re{A_k e^{i k w t}}`).
+pub fn fourier_fit(t: &[f64], y: &[f64], omega: f64, harmonics: usize) -> (f64, Vec<Complex64>) {
+    let nb = 1 + 2 * harmonics;
+    let mut ata = nalgebra::DMatrix::<f64>::zeros(nb, nb);
+    let mut aty = nalgebra::DVector::<f64>::zeros(nb);
+    let mut row = vec![0.0; nb];
+    for (&ti, &yi) in t.iter().zip(y) {
+        row[0] = 1.0;
+        for k in 1..=harmonics {
+            let (s, c) = (k as f64 * omega * ti).sin_cos();
+            row[2 * k - 1] = c;
+            row[2 * k] = s;
+        }
+        for a in 0..nb {
+            aty[a] += row[a] * yi;
+            for b in a..nb {
+                ata[(a, b)] += row[a] * row[b];
+            }
+        }
+    }
+    for a in 0..nb {
+        for b in 0..a {
+            ata[(a, b)] = ata[(b, a)];
+        }
+    }
+    let sol = ata
+        .cholesky()
+        .map(|c| c.solve(&aty))
+        .unwrap_or_else(|| nalgebra::DVector::zeros(nb));
+    let phasors = (1..=harmonics)
+        .map(|k| Complex64::new(sol[2 * k - 1], -sol[2 * k]))
+        .collect();
+    (sol[0], phasors)
+}
+
+/// Results of a steady-state analysis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SteadyState {
+    /// Time at which the steady window starts, s.
+    pub start_s: f64,
+    /// Whole cycles in the steady window.
+    pub cycles: usize,
+    /// Whole cycles in the record.
+    pub total_cycles: usize,
+    /// Largest deviation of any steady cycle's extrema from the last cycle's, N.
+    pub residual_change_n: f64,
+    /// Maximum contact force, N.
+    pub q_max: f64,
+    /// Minimum contact force, N (0: loss of contact).
+    pub q_min: f64,
+    /// `(Q_max - Q0) / (Q0 - Q_min)`.
+    pub asymmetry: f64,
+    /// `(Q_max - Q_min) / 2`, N.
+    pub dynamic_force_amplitude: f64,
+    /// Mean contact force over the steady window, N (equals `Q0`).
+    pub q_mean: f64,
+    /// Mean wheel displacement at the contact, m (downwards positive).
+    pub z_wheel_mean: f64,
+    /// Half peak-to-peak of the wheel displacement, m.
+    pub z_wheel_amplitude: f64,
+    /// Mean rail displacement at the contact, m.
+    pub z_rail_mean: f64,
+    /// Half peak-to-peak of the rail displacement, m.
+    pub z_rail_amplitude: f64,
+    /// Fraction of time with the wheel off the rail.
+    pub loss_of_contact_fraction: f64,
+    /// Fundamental of `Q - Q0` (phasor, N).
+    pub force_fundamental: Complex64,
+    /// Fundamental of `z_w` (phasor, m).
+    pub wheel_fundamental: Complex64,
+    /// Fundamental of `z_r` (phasor, m).
+    pub rail_fundamental: Complex64,
+}
+
+/// The sampled history the analysis needs.
+pub struct Record<'a> {
+    /// Time step, s.
+    pub dt: f64,
+    /// Contact force, N.
+    pub q: &'a [f64],
+    /// Contact compression, m (negative: loss of contact).
+    pub delta: &'a [f64],
+    /// Wheel displacement, m.
+    pub z_wheel: &'a [f64],
+    /// Rail displacement, m.
+    pub z_rail: &'a [f64],
+}
+
+/// Finds the steady state of a record and takes its results.
+///
+/// `period` is the corrugation period `lambda / V` (s), `q0` the static load
+/// (N), `tol` the steady-state tolerance relative to `q0`, `duration_name`
+/// the parameter to name when the record is too short.
+///
+/// # Errors
+/// [`ParameterError::DurationTooShort`] when fewer than
+/// [`MIN_STEADY_CYCLES`] steady cycles remain, with a suggested duration.
+pub fn steady_state(
+    rec: &Record,
+    period: f64,
+    q0: f64,
+    tol: f64,
+    duration_name: &str,
+) -> Result<SteadyState, ParameterError> {
+    let n = rec.q.len();
+    let dt = rec.dt;
+    let duration = n.saturating_sub(1) as f64 * dt;
+    let total_cycles = ((n as f64 - 1.0) * dt / period).floor() as usize;
+    let too_short = |reason: String| ParameterError::DurationTooShort {
+        parameter: duration_name.to_string(),
+        duration,
+        reason,
+    };
+    if total_cycles < MIN_STEADY_CYCLES + 1 {
+        return Err(too_short(format!(
+            "it holds {total_cycles} corrugation cycles of {} s; at least {} are needed",
+            fmt_value(period),
+            MIN_STEADY_CYCLES + 1
+        )));
+    }
+    // sample range of cycle c: t in [cT, (c+1)T)
+    let range = |c: usize| -> (usize, usize) {
+        let a = ((c as f64 * period) / dt - 1e-9).ceil().max(0.0) as usize;
+        let b = ((((c + 1) as f64 * period) / dt - 1e-9).ceil() as usize).min(n);
+        (a, b)
+    };
+    let mut ext = Vec::with_capacity(total_cycles);
+    for c in 0..total_cycles {
+        let (a, b) = range(c);
+        let (mut imax, mut imin) = (a, a);
+        let mut contact_lost = false;
+        for i in a..b {
+            if rec.q[i] > rec.q[imax] {
+                imax = i;
+            }
+            if rec.q[i] < rec.q[imin] {
+                imin = i;
+            }
+            if rec.delta[i] <= 0.0 {
+                contact_lost = true;
+            }
+        }
+        let qmax = refine_extremum(rec.q, imax, true);
+        let qmin = if contact_lost {
+            0.0
+        } else {
+            refine_extremum(rec.q, imin, false).max(0.0)
+        };
+        ext.push((qmax, qmin));
+    }
+    let last = ext[total_cycles - 1];
+    let abs_tol = tol * q0;
+    // first cycle from which every later cycle is within tol of the last
+    let mut start = total_cycles - 1;
+    let mut residual: f64 = 0.0;
+    for c in (0..total_cycles).rev() {
+        let d = (ext[c].0 - last.0).abs().max((ext[c].1 - last.1).abs());
+        if d > abs_tol {
+            break;
+        }
+        residual = residual.max(d);
+        start = c;
+    }
+    let steady_cycles = total_cycles - start;
+    if steady_cycles < MIN_STEADY_CYCLES {
+        // estimate the length needed from how late the transient still moves
+        let needed = (start + 2 * MIN_STEADY_CYCLES) as f64 * period * 1.5;
+        return Err(too_short(format!(
+            "the force extrema still change by more than {} N (tolerance {} x Q0) within the last {} cycles: no steady state; try at least {} s",
+            fmt_value(abs_tol),
+            fmt_value(tol),
+            MIN_STEADY_CYCLES,
+            fmt_value(needed.max(2.0 * duration))
+        )));
+    }
+    let (a, _) = range(start);
+    let (_, b) = range(total_cycles - 1);
+    let q_max = ext[start..]
+        .iter()
+        .map(|e| e.0)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let q_min = ext[start..]
+        .iter()
+        .map(|e| e.1)
+        .fold(f64::INFINITY, f64::min);
+    let (fa, _) = range(total_cycles - steady_cycles.min(FIT_CYCLES));
+    let t: Vec<f64> = (fa..b).map(|i| i as f64 * dt).collect();
+    let omega = 2.0 * std::f64::consts::PI / period;
+    let dq: Vec<f64> = rec.q[fa..b].iter().map(|q| q - q0).collect();
+    let (dq_mean, fq) = fourier_fit(&t, &dq, omega, FIT_HARMONICS);
+    let (zw_mean, fw) = fourier_fit(&t, &rec.z_wheel[fa..b], omega, FIT_HARMONICS);
+    let (zr_mean, fr) = fourier_fit(&t, &rec.z_rail[fa..b], omega, FIT_HARMONICS);
+    let half_range = |y: &[f64]| {
+        let (mut imax, mut imin) = (a, a);
+        for i in a..b {
+            if y[i] > y[imax] {
+                imax = i;
+            }
+            if y[i] < y[imin] {
+                imin = i;
+            }
+        }
+        0.5 * (refine_extremum(y, imax, true) - refine_extremum(y, imin, false))
+    };
+    // time with delta < 0, delta linear between samples
+    let mut off = 0.0;
+    for i in a..b.saturating_sub(1) {
+        let (d0, d1) = (rec.delta[i], rec.delta[i + 1]);
+        off += if d0 <= 0.0 && d1 <= 0.0 {
+            dt
+        } else if d0 <= 0.0 || d1 <= 0.0 {
+            let neg = d0.min(d1);
+            let pos = d0.max(d1);
+            dt * (-neg) / (pos - neg)
+        } else {
+            0.0
+        };
+    }
+    let span = (b - a).saturating_sub(1) as f64 * dt;
+    Ok(SteadyState {
+        start_s: a as f64 * dt,
+        cycles: steady_cycles,
+        total_cycles,
+        residual_change_n: residual,
+        q_max,
+        q_min,
+        asymmetry: (q_max - q0) / (q0 - q_min),
+        dynamic_force_amplitude: 0.5 * (q_max - q_min),
+        q_mean: q0 + dq_mean,
+        z_wheel_mean: zw_mean,
+        z_wheel_amplitude: half_range(rec.z_wheel),
+        z_rail_mean: zr_mean,
+        z_rail_amplitude: half_range(rec.z_rail),
+        loss_of_contact_fraction: if span > 0.0 { off / span } else { 0.0 },
+        force_fundamental: fq[0],
+        wheel_fundamental: fw[0],
+        rail_fundamental: fr[0],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quartic_refines_a_sampled_cosine_peak() {
+        // 40 samples per period, peak between samples
+        let w = 2.0 * std::f64::consts::PI / 40.0;
+        let y: Vec<f64> = (0..100).map(|i| (w * (i as f64 - 20.37)).cos()).collect();
+        let v = refine_extremum(&y, 20, true);
+        // quartic error ~ (w h)^5 / 5! ~ 3e-7
+        assert!((v - 1.0).abs() < 1e-6, "{v}");
+        assert!(y[20] < v);
+    }
+
+    #[test]
+    fn fourier_fit_recovers_phasors() {
+        let w = 2.0 * std::f64::consts::PI * 50.0;
+        let t: Vec<f64> = (0..2000).map(|i| i as f64 * 1e-4).collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|t| 0.3 + 2.0 * (w * t).cos() - 0.5 * (w * t).sin() + 0.1 * (2.0 * w * t).sin())
+            .collect();
+        let (c0, ph) = fourier_fit(&t, &y, w, 3);
+        assert!((c0 - 0.3).abs() < 1e-12);
+        assert!((ph[0] - Complex64::new(2.0, 0.5)).norm() < 1e-12);
+        assert!((ph[1] - Complex64::new(0.0, -0.1)).norm() < 1e-12);
+    }
+}
