@@ -96,3 +96,119 @@ pub fn peak_in_band(system: &System, v: f64, f1: f64, f2: f64) -> Result<(f64, f
 pub fn contact_resonance_hz(system: &System, v: f64) -> Result<f64, Error> {
     Ok(peak_in_band(system, v, RESONANCE_SEARCH_MIN_HZ, RESONANCE_SEARCH_MAX_HZ)?.0)
 }
+
+/// The linear prediction of one corrugation case: at velocity `V` the
+/// corrugation `a sin(2 pi x / lambda)` excites `Omega = 2 pi V / lambda`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+pub struct LinearResponse {
+    /// Velocity, m/s.
+    pub velocity_m_per_s: f64,
+    /// Corrugation frequency, Hz.
+    pub f_hz: f64,
+    /// `|dQ/r|`, N/m.
+    pub force_per_roughness_n_per_m: f64,
+    /// Contact force amplitude `a |dQ/r|`, N.
+    pub force_amplitude_n: f64,
+    /// Phase of `dQ` relative to `r`, degrees.
+    pub force_phase_deg: f64,
+    /// Rail displacement amplitude at the contact `|alpha_r dQ|`, m.
+    pub rail_amplitude_m: f64,
+    /// Wheel displacement amplitude at the contact `|alpha_w dQ|`, m.
+    pub wheel_amplitude_m: f64,
+    /// Phase of the wheel relative to the rail displacement, `arg(-alpha_w / alpha_r)`, degrees.
+    pub wheel_rail_phase_deg: f64,
+    /// Linear estimate of the maximum force `Q0 + a |dQ/r|`, N.
+    pub q_max_n: f64,
+    /// Linear estimate of the minimum force `max(Q0 - a |dQ/r|, 0)`, N.
+    pub q_min_n: f64,
+}
+
+/// The linearised response to the corrugation `(amplitude, wavelength)` at
+/// velocity `v` (m/s).
+///
+/// # Errors
+/// As [`receptance_point`].
+pub fn linear_response(
+    system: &System,
+    v: f64,
+    amplitude: f64,
+    wavelength: f64,
+) -> Result<LinearResponse, Error> {
+    let f = v / wavelength;
+    let p = receptance_point(system, f, v)?;
+    let dq = p.force_per_roughness * amplitude;
+    let zr = p.rail * dq;
+    let zw = -p.wheel * dq;
+    let q0 = system.contact().static_load();
+    Ok(LinearResponse {
+        velocity_m_per_s: v,
+        f_hz: f,
+        force_per_roughness_n_per_m: p.force_per_roughness.norm(),
+        force_amplitude_n: dq.norm(),
+        force_phase_deg: p.force_per_roughness.arg().to_degrees(),
+        rail_amplitude_m: zr.norm(),
+        wheel_amplitude_m: zw.norm(),
+        wheel_rail_phase_deg: (zw / zr).arg().to_degrees(),
+        q_max_n: q0 + dq.norm(),
+        q_min_n: (q0 - dq.norm()).max(0.0),
+    })
+}
+
+/// The peak of `|dQ/r|` along a corrugation sweep, where the frequency and
+/// the velocity move together (`V = f lambda`), over the band the velocities
+/// `v_min .. v_max` cover.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SweepPeak {
+    /// Frequency of the peak, Hz.
+    pub f_hz: f64,
+    /// The critical velocity it implies, `f_peak lambda`, m/s.
+    pub critical_velocity_m_per_s: f64,
+    /// `|dQ/r|` at the peak, N/m.
+    pub force_per_roughness_n_per_m: f64,
+    /// True if the largest value lies at an end of the band (no interior peak).
+    pub at_band_edge: bool,
+}
+
+/// Finds the peak of `|dQ/r|(2 pi f, V = f lambda)` for `f` in
+/// `[v_min / lambda, v_max / lambda]` by a scan that brackets the largest
+/// sample and golden-section refinement (MODEL.md §6).
+///
+/// # Errors
+/// As [`receptance_point`].
+pub fn sweep_peak(
+    system: &System,
+    wavelength: f64,
+    v_min: f64,
+    v_max: f64,
+) -> Result<SweepPeak, Error> {
+    let (f1, f2) = (v_min / wavelength, v_max / wavelength);
+    let mut err: Option<Error> = None;
+    let mut value = |f: f64| -> f64 {
+        match receptance_point(system, f, f * wavelength) {
+            Ok(p) => p.force_per_roughness.norm(),
+            Err(e) => {
+                err.get_or_insert(e);
+                f64::NAN
+            }
+        }
+    };
+    let res = crate::numerics::bracketed_max(
+        &mut value,
+        f1,
+        f2,
+        400,
+        1e-9 * f2,
+        "force-transfer peak along the sweep",
+    );
+    if let Some(e) = err {
+        return Err(e);
+    }
+    let (f, v) = res?;
+    let h = (f2 - f1) / 399.0;
+    Ok(SweepPeak {
+        f_hz: f,
+        critical_velocity_m_per_s: f * wavelength,
+        force_per_roughness_n_per_m: v,
+        at_band_edge: f - f1 < 0.5 * h || f2 - f < 0.5 * h,
+    })
+}

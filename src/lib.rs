@@ -12,13 +12,17 @@ pub mod metrics;
 pub mod numerics;
 pub mod output;
 pub mod params;
+pub mod plot;
 pub mod poly;
 pub mod quad;
+pub mod report;
 pub mod schema;
 pub mod solver;
+pub mod study;
 pub mod system;
 pub mod tolerances;
 pub mod track;
+pub mod validation;
 pub mod wheelset;
 
 pub use error::{Error, NumericalError, ParameterError, Result};

@@ -4,8 +4,10 @@
 //! Per cycle the force extrema are refined between samples by a local
 //! quartic through the five samples around the discrete extremum. The
 //! steady state starts at the first cycle from which **every** later cycle's
-//! extrema differ from the last cycle's by at most `tol * Q0` (this bounds
-//! both the cycle-to-cycle change and the drift over the whole tail). The
+//! extrema differ from the last cycle's by at most `tol * A`, `A` the dynamic
+//! force amplitude (half peak-to-peak) of the last cycle (this bounds both
+//! the cycle-to-cycle change and the drift over the whole tail, relative to
+//! what is measured; a floor of 1e-9 `Q0` serves zero roughness). The
 //! results are taken over the whole cycles from there to the end:
 //! `Q_max`, `Q_min` (0 when the wheel leaves the rail), the asymmetry ratio
 //! `(Q_max - Q0) / (Q0 - Q_min)`, the dynamic force amplitude
@@ -163,7 +165,8 @@ pub struct Record<'a> {
 /// Finds the steady state of a record and takes its results.
 ///
 /// `period` is the corrugation period `lambda / V` (s), `q0` the static load
-/// (N), `tol` the steady-state tolerance relative to `q0`, `duration_name`
+/// (N), `tol` the steady-state tolerance relative to the dynamic force
+/// amplitude, `duration_name`
 /// the parameter to name when the record is too short.
 ///
 /// # Errors
@@ -223,7 +226,7 @@ pub fn steady_state(
         ext.push((qmax, qmin));
     }
     let last = ext[total_cycles - 1];
-    let abs_tol = tol * q0;
+    let abs_tol = tol * (0.5 * (last.0 - last.1)).max(1e-9 * q0);
     // first cycle from which every later cycle is within tol of the last
     let mut start = total_cycles - 1;
     let mut residual: f64 = 0.0;
@@ -240,7 +243,7 @@ pub fn steady_state(
         // estimate the length needed from how late the transient still moves
         let needed = (start + 2 * MIN_STEADY_CYCLES) as f64 * period * 1.5;
         return Err(too_short(format!(
-            "the force extrema still change by more than {} N (tolerance {} x Q0) within the last {} cycles: no steady state; try at least {} s",
+            "the force extrema still change by more than {} N (tolerance {} of the dynamic force amplitude) within the last {} cycles: no steady state; try at least {} s",
             fmt_value(abs_tol),
             fmt_value(tol),
             MIN_STEADY_CYCLES,

@@ -117,7 +117,7 @@ pub const PARAMETERS: &[ParameterSpec] = &[
     spec!("solver.duration_s", "s", 1e-3, 1e3,
         "simulated time of the march (default: chosen from the decay of the Green's functions)", "automatic"),
     spec!("solver.steady_state_tolerance", "", 1e-12, 0.1,
-        "steady state: largest cycle-to-cycle change of the force extrema, relative to the static load", "1e-6"),
+        "steady state: largest change of the force extrema between any later cycle and the last, relative to the dynamic force amplitude", "1e-6"),
     // study
     spec!("study.velocity_min_m_per_s", "m/s", 0.1, 1e3,
         "lowest velocity of the sweep", "paper: 10 m/s"),
@@ -688,8 +688,8 @@ impl Engine {
     }
 }
 
-/// Default steady-state tolerance: cycle-to-cycle change of the force
-/// extrema relative to the static load.
+/// Default steady-state tolerance: change of the force extrema between any
+/// later cycle and the last one, relative to the dynamic force amplitude.
 pub const DEFAULT_STEADY_STATE_TOLERANCE: f64 = 1e-6;
 
 /// `[solver]`: the time-domain march (MODEL.md §5). Unset values are chosen
@@ -706,7 +706,7 @@ pub struct SolverParams {
     /// Convolution engine.
     #[serde(default)]
     pub engine: Engine,
-    /// Steady-state tolerance (relative to `Q0`).
+    /// Steady-state tolerance (relative to the dynamic force amplitude).
     #[serde(default = "default_steady_state_tolerance")]
     pub steady_state_tolerance: f64,
 }

@@ -75,7 +75,7 @@ pub struct RunSettings {
     pub duration: Option<f64>,
     /// Convolution engine.
     pub engine: Engine,
-    /// Steady-state tolerance relative to `Q0`.
+    /// Steady-state tolerance relative to the dynamic force amplitude.
     pub steady_state_tolerance: f64,
 }
 
@@ -233,7 +233,7 @@ pub struct ResolvedRun {
     /// Convolution engine.
     #[serde(skip)]
     pub engine: Engine,
-    /// Steady-state tolerance relative to `Q0`.
+    /// Steady-state tolerance relative to the dynamic force amplitude.
     pub steady_state_tolerance: f64,
 }
 
@@ -388,7 +388,7 @@ impl TimeHistory {
 }
 
 /// Summary of a run: the keys of `wheelrail run --json`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct RunSummary {
     /// Velocity, m/s.
     pub velocity_m_per_s: f64,
@@ -436,7 +436,7 @@ pub struct RunSummary {
     pub steady_cycles: usize,
     /// Largest deviation of a steady cycle's force extrema from the last cycle's, N.
     pub steady_state_residual_n: f64,
-    /// Steady-state tolerance (relative to `Q0`).
+    /// Steady-state tolerance (relative to the dynamic force amplitude).
     pub steady_state_tolerance: f64,
     /// Time step, s.
     pub time_step_s: f64,

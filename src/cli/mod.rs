@@ -6,6 +6,9 @@
 
 mod models;
 mod run;
+mod study;
+mod sweep;
+mod validate;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -39,6 +42,39 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
+    /// The paper's study: Fig. 2 at the critical velocity, the Fig. 3 sweep, the
+    /// frequency-domain prediction, plots and the validation report.
+    Study {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Output directory (an interrupted study resumes from it).
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+    },
+    /// A non-linear velocity sweep (Fig. 3) for any case; resumable with --out.
+    Sweep {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// First velocity, m/s.
+        #[arg(long, value_name = "V1", allow_hyphen_values = true)]
+        from: String,
+        /// Last velocity, m/s.
+        #[arg(long, value_name = "V2", allow_hyphen_values = true)]
+        to: String,
+        /// Velocity step, m/s.
+        #[arg(long, value_name = "DV", allow_hyphen_values = true)]
+        step: String,
+        #[command(flatten)]
+        case: run::CaseFlags,
+        /// Write sweep.csv, summary.json, plots and points/ (for resuming) here.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Print the rows and the critical velocity as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print the default configuration as a commented TOML file.
     Params,
     /// Symmetric natural frequencies of the wheelset (transfer-matrix and FE).
@@ -81,6 +117,21 @@ enum Command {
         /// Print the summary as JSON on stdout.
         #[arg(long)]
         json: bool,
+    },
+    /// Run the validation registry and write report.md, report.html, summary.json.
+    Validate {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long, value_name = "DIR", default_value = "out/validation")]
+        out: PathBuf,
+        /// Only the quick subset (the cargo test gates).
+        #[arg(long)]
+        quick: bool,
+        /// Rewrite the regression baselines in DIR (default validation/baselines) from this run.
+        #[arg(long, value_name = "DIR", num_args = 0..=1, default_missing_value = "validation/baselines")]
+        rebaseline: Option<PathBuf>,
     },
     /// Track critical speed, cut-on frequencies and dispersion curves.
     CriticalSpeed {
@@ -165,8 +216,44 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// A run whose checks failed (exit status 1, the report says which).
+#[derive(Debug)]
+pub struct ChecksFailed(pub String);
+
+impl std::fmt::Display for ChecksFailed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ChecksFailed {}
+
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Command::Study { config, out } => {
+            let cfg = load_config(&config)?;
+            if study::study_command(&cfg, &out)? {
+                Ok(())
+            } else {
+                Err(ChecksFailed("some velocities of the sweep failed (see above)".into()).into())
+            }
+        }
+        Command::Sweep {
+            config,
+            from,
+            to,
+            step,
+            case,
+            out,
+            json,
+        } => {
+            let cfg = load_config(&config)?;
+            if sweep::sweep_command(cfg, &from, &to, &step, &case, out, json)? {
+                Ok(())
+            } else {
+                Err(ChecksFailed("some velocities of the sweep failed (see above)".into()).into())
+            }
+        }
         Command::Params => {
             print!("{}", wheelrail::params::default_toml());
             Ok(())
@@ -188,6 +275,19 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             out,
             json,
         } => run::run_command(load_config(&config)?, velocity, &case, out, json),
+        Command::Validate {
+            config,
+            out,
+            quick,
+            rebaseline,
+        } => {
+            let cfg = load_config(&config)?;
+            if validate::validate_command(&cfg, &out, quick, rebaseline)? {
+                Ok(())
+            } else {
+                Err(ChecksFailed("validation cases failed (see the report)".into()).into())
+            }
+        }
         Command::CriticalSpeed { config, json } => {
             models::critical_speed(&load_config(&config)?, json)
         }

@@ -1,0 +1,259 @@
+//! Velocity sweeps (the paper's Fig. 3) and their headline numbers.
+//!
+//! Every velocity is an independent run (its own track Green's function and
+//! convolution plan), computed in parallel with rayon; the results do not
+//! depend on the number of threads. A callback sees each result as soon as
+//! it is finished, so a caller can write it out at once.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::Error;
+use crate::frequency::{linear_response, LinearResponse};
+use crate::solver::{RunResult, RunSettings, RunSummary, Solver};
+use crate::system::System;
+
+/// One velocity of a sweep: the non-linear run and the linear prediction.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct SweepPoint {
+    /// The time-domain summary (keys of `run --json`).
+    pub summary: RunSummary,
+    /// The frequency-domain prediction at the same velocity.
+    pub linear: LinearResponse,
+}
+
+/// Runs one velocity of a sweep.
+///
+/// # Errors
+/// As [`RunSettings::resolve`], [`Solver::new`], [`Solver::run`].
+pub fn run_point(
+    system: &System,
+    base: &RunSettings,
+    v: f64,
+) -> Result<(SweepPoint, RunResult), Error> {
+    let mut s = base.clone();
+    s.velocity = v;
+    let resolved = s.resolve(system)?;
+    let solver = Solver::new(system, resolved)?;
+    let result = solver.run(s.amplitude)?;
+    let linear = linear_response(system, v, s.amplitude, s.wavelength)?;
+    Ok((
+        SweepPoint {
+            summary: result.summary.clone(),
+            linear,
+        },
+        result,
+    ))
+}
+
+/// Runs every velocity (in parallel); `on_done(index, result)` is called as
+/// each finishes (from worker threads). Results are returned in the order of
+/// `velocities`; a failed velocity is an `Err` in its slot and does not stop
+/// the others.
+pub fn run_sweep<F>(
+    system: &System,
+    base: &RunSettings,
+    velocities: &[f64],
+    on_done: F,
+) -> Vec<Result<SweepPoint, Error>>
+where
+    F: Fn(usize, &Result<SweepPoint, Error>) + Sync,
+{
+    velocities
+        .par_iter()
+        .enumerate()
+        .map(|(i, &v)| {
+            let r = run_point(system, base, v).map(|(p, _)| p);
+            on_done(i, &r);
+            r
+        })
+        .collect()
+}
+
+/// The headline numbers of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SweepHeadline {
+    /// Velocity of the largest `Q_max` on the grid, m/s.
+    pub critical_velocity_m_per_s: f64,
+    /// The same refined by the parabola through the grid maximum and its
+    /// neighbours, m/s.
+    pub critical_velocity_refined_m_per_s: f64,
+    /// `Q_max` there, N.
+    pub q_max_n: f64,
+    /// `Q_min` there, N.
+    pub q_min_n: f64,
+    /// Asymmetry ratio there.
+    pub asymmetry: f64,
+    /// Velocity of the largest asymmetry ratio, m/s.
+    pub max_asymmetry_velocity_m_per_s: f64,
+    /// The largest asymmetry ratio.
+    pub max_asymmetry: f64,
+}
+
+/// Headline numbers from the finished points of a sweep (`None` if no point
+/// finished).
+pub fn headline(points: &[&SweepPoint]) -> Option<SweepHeadline> {
+    let (imax, best) = points
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.summary.q_max_n.total_cmp(&b.1.summary.q_max_n))?;
+    let (_, asym) = points
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.summary.asymmetry.total_cmp(&b.1.summary.asymmetry))?;
+    let v = |i: usize| points[i].summary.velocity_m_per_s;
+    let q = |i: usize| points[i].summary.q_max_n;
+    let refined = if imax > 0 && imax + 1 < points.len() {
+        let (x0, x1, x2) = (v(imax - 1), v(imax), v(imax + 1));
+        let (y0, y1, y2) = (q(imax - 1), q(imax), q(imax + 1));
+        let d = (x0 - x1) * (x0 - x2) * (x1 - x2);
+        let a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d;
+        let b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / d;
+        if a < 0.0 {
+            (-b / (2.0 * a)).clamp(x0, x2)
+        } else {
+            x1
+        }
+    } else {
+        v(imax)
+    };
+    Some(SweepHeadline {
+        critical_velocity_m_per_s: best.summary.velocity_m_per_s,
+        critical_velocity_refined_m_per_s: refined,
+        q_max_n: best.summary.q_max_n,
+        q_min_n: best.summary.q_min_n,
+        asymmetry: best.summary.asymmetry,
+        max_asymmetry_velocity_m_per_s: asym.summary.velocity_m_per_s,
+        max_asymmetry: asym.summary.asymmetry,
+    })
+}
+
+/// Finished sweep points on disk, one JSON file per velocity, so an
+/// interrupted sweep resumes where it stopped. A file is used only if it was
+/// written for exactly the same inputs (configuration, corrugation, solver
+/// settings, program version): its `inputs` fingerprint must match.
+pub struct PointStore {
+    dir: std::path::PathBuf,
+    fingerprint: String,
+}
+
+#[derive(Serialize, serde::Deserialize)]
+struct StoredPoint {
+    inputs: String,
+    point: SweepPoint,
+}
+
+/// FNV-1a 64-bit hash (stable across runs and platforms).
+fn fnv1a(text: &str) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+impl PointStore {
+    /// A store in `dir` for the inputs `config` + `base` settings.
+    ///
+    /// # Errors
+    /// [`Error::Io`] if the directory cannot be created.
+    pub fn new(
+        dir: &std::path::Path,
+        config: &crate::params::Config,
+        base: &RunSettings,
+    ) -> Result<Self, Error> {
+        crate::output::ensure_dir(dir)?;
+        // temporary files of a run that was killed while writing are never results
+        if let Ok(entries) = std::fs::read_dir(dir) {
+            for e in entries.flatten() {
+                let name = e.file_name().to_string_lossy().into_owned();
+                if name.starts_with('.') && name.contains(".tmp-") {
+                    let _ = std::fs::remove_file(e.path());
+                }
+            }
+        }
+        let inputs = format!(
+            "{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{}",
+            serde_json::to_string(config).unwrap_or_default(),
+            base.amplitude,
+            base.wavelength,
+            base.time_step,
+            base.duration,
+            base.engine,
+            base.steady_state_tolerance,
+            env!("CARGO_PKG_VERSION")
+        );
+        Ok(PointStore {
+            dir: dir.to_path_buf(),
+            fingerprint: format!("{:016x}", fnv1a(&inputs)),
+        })
+    }
+
+    fn path(&self, v: f64) -> std::path::PathBuf {
+        self.dir.join(format!("v{:010.4}.json", v))
+    }
+
+    /// The stored point of velocity `v`, if complete and for these inputs.
+    pub fn load(&self, v: f64) -> Option<SweepPoint> {
+        let text = std::fs::read_to_string(self.path(v)).ok()?;
+        let sp: StoredPoint = serde_json::from_str(&text).ok()?;
+        if sp.inputs != self.fingerprint || (sp.point.summary.velocity_m_per_s - v).abs() > 1e-9 {
+            return None;
+        }
+        Some(sp.point)
+    }
+
+    /// Writes the point of its velocity (atomically).
+    ///
+    /// # Errors
+    /// [`Error::Io`].
+    pub fn save(&self, p: &SweepPoint) -> Result<(), Error> {
+        let sp = StoredPoint {
+            inputs: self.fingerprint.clone(),
+            point: p.clone(),
+        };
+        let text = serde_json::to_string_pretty(&sp).map_err(|e| Error::Io {
+            path: self.path(p.summary.velocity_m_per_s).display().to_string(),
+            source: std::io::Error::other(e.to_string()),
+        })?;
+        crate::output::write_atomic(&self.path(p.summary.velocity_m_per_s), text.as_bytes())
+    }
+}
+
+/// The sweep table as CSV with units in the header.
+pub fn sweep_csv(points: &[&SweepPoint]) -> String {
+    let mut s = String::from(
+        "velocity_m_per_s,excitation_frequency_hz,q_max_n,q_min_n,asymmetry,dynamic_force_amplitude_n,loss_of_contact_fraction,\
+z_wheel_mean_m,z_wheel_amplitude_m,z_rail_mean_m,z_rail_amplitude_m,wheel_rail_phase_deg,\
+fd_force_per_roughness_n_per_m,fd_force_amplitude_n,fd_q_max_n,fd_q_min_n,fd_wheel_amplitude_m,fd_rail_amplitude_m,fd_wheel_rail_phase_deg\n",
+    );
+    for p in points {
+        let (a, l) = (&p.summary, &p.linear);
+        let row = [
+            a.velocity_m_per_s,
+            a.excitation_frequency_hz,
+            a.q_max_n,
+            a.q_min_n,
+            a.asymmetry,
+            a.dynamic_force_amplitude_n,
+            a.loss_of_contact_fraction,
+            a.z_wheel_mean_m,
+            a.z_wheel_amplitude_m,
+            a.z_rail_mean_m,
+            a.z_rail_amplitude_m,
+            a.wheel_rail_phase_deg,
+            l.force_per_roughness_n_per_m,
+            l.force_amplitude_n,
+            l.q_max_n,
+            l.q_min_n,
+            l.wheel_amplitude_m,
+            l.rail_amplitude_m,
+            l.wheel_rail_phase_deg,
+        ];
+        let cells: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();
+        s.push_str(&cells.join(","));
+        s.push('\n');
+    }
+    s
+}

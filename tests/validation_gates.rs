@@ -1,0 +1,83 @@
+//! The verification gates of `cargo test`: the registry is well formed and
+//! its quick subset — every verification case, five velocities of the
+//! frequency-domain / time-domain cross-validation, the paper and regression
+//! cases — passes on the built-in defaults. The full registry runs in
+//! `wheelrail validate`.
+
+use std::collections::BTreeSet;
+
+use wheelrail::params::Config;
+use wheelrail::report::write_report;
+use wheelrail::validation::{evaluator_names, expand, registry, validate, Category};
+
+#[test]
+fn registry_is_well_formed() {
+    let specs = registry().unwrap();
+    let used: BTreeSet<&str> = specs.iter().map(|s| s.evaluator.as_str()).collect();
+    for e in evaluator_names() {
+        assert!(used.contains(e), "evaluator {e} is used by no case");
+    }
+    for cat in [
+        Category::Verification,
+        Category::Validation,
+        Category::CrossValidation,
+        Category::Regression,
+    ] {
+        assert!(specs.iter().any(|s| s.category == cat), "no {cat:?} case");
+    }
+    // the cross-validation covers 10, 15, ..., 100 m/s in full, five in the gates
+    let full = expand(&specs, false);
+    let quick = expand(&specs, true);
+    let amp = |cs: &[wheelrail::validation::Case]| {
+        cs.iter()
+            .filter(|c| c.spec.evaluator == "fd_td_amplitude")
+            .count()
+    };
+    assert_eq!(amp(&full), 19);
+    assert_eq!(amp(&quick), 5);
+    // every verification case is in the gates
+    let nq: BTreeSet<String> = quick.iter().map(|c| c.name.clone()).collect();
+    for c in full.iter().filter(|c| {
+        c.spec.category == Category::Verification && c.spec.evaluator != "time_step_order"
+    }) {
+        assert!(
+            nq.contains(&c.name),
+            "{} is not in the quick subset",
+            c.name
+        );
+    }
+}
+
+#[test]
+fn quick_registry_passes_on_the_defaults() {
+    let (v, ctx) = validate(&Config::default(), true, None).unwrap();
+    let failed: Vec<String> = v
+        .cases
+        .iter()
+        .filter(|c| !c.pass)
+        .map(|c| {
+            format!(
+                "{}: expected {:e}, got {:e} ({})",
+                c.name, c.expected, c.got, c.detail
+            )
+        })
+        .collect();
+    assert!(failed.is_empty(), "failed cases:\n{}", failed.join("\n"));
+    assert!(
+        v.cases.iter().all(|c| !c.skipped),
+        "the defaults run every case"
+    );
+    // the report is written and names every case
+    let dir = std::env::temp_dir().join(format!("wheelrail-gates-{}", std::process::id()));
+    write_report(&dir, &v, &ctx).unwrap();
+    let md = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    let js: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    for c in &v.cases {
+        assert!(md.contains(&c.name) && html.contains(&c.name), "{}", c.name);
+    }
+    assert_eq!(js["cases"].as_array().unwrap().len(), v.cases.len());
+    assert!(html.matches("<svg").count() >= 7, "inline plots");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
