@@ -395,6 +395,8 @@ fn engines_agree_on_the_summary() {
     s.duration = Some(0.25);
     s.velocity = 40.0;
     s.amplitude = 1e-6;
+    // a short run: the comparison of the engines needs no tight steady state
+    s.steady_state_tolerance = 1e-3;
     let run = s.resolve(&sys).unwrap();
     let fast = Solver::new(&sys, run).unwrap().run(s.amplitude).unwrap();
     s.engine = Engine::Direct;
