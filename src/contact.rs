@@ -12,6 +12,11 @@ use crate::params::{ContactParams, STEEL_POISSON_RATIO, STEEL_YOUNG_MODULUS_PA};
 /// Complete elliptic integrals of the first and second kind, `K(k)` and
 /// `E(k)` of modulus `k` (`0 <= k < 1`), by the arithmetic-geometric mean
 /// (quadratic convergence, machine precision).
+///
+/// ```
+/// let (k, e) = wheelrail::contact::elliptic_ke(0.0);
+/// assert_eq!((k, e), (std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_2));
+/// ```
 pub fn elliptic_ke(k: f64) -> (f64, f64) {
     let (kk, s) = elliptic_k_and_sum(k);
     (kk, kk * (1.0 - s))
@@ -51,6 +56,12 @@ fn elliptic_k_and_sum(k: f64) -> (f64, f64) {
 /// else the roles swap); then `a^3 = 3 Q (K - E) / (2 pi E* A e^2)`,
 /// `delta = 3 Q K / (2 pi a E*)` and `C_H = Q / delta^(3/2)` (independent of
 /// `Q`). For `A = B` it is the sphere value `(4/3) E* sqrt(R)`.
+///
+/// ```
+/// // CASES.md §4: 0.46 m wheel on a 0.30 m rail crown, steel
+/// let c = wheelrail::contact::hertz_constant(0.46, 0.30, 210e9, 0.3).unwrap();
+/// assert!((c / 9.4125e10 - 1.0).abs() < 1e-5);
+/// ```
 ///
 /// # Errors
 /// [`NumericalError`] if the eccentricity equation cannot be solved (only
@@ -174,6 +185,12 @@ impl Contact {
 
     /// Linearised stiffness at the static load
     /// `k_H = (3/2) C_H^(2/3) Q0^(1/3)`, N/m.
+    ///
+    /// ```
+    /// let c = wheelrail::contact::Contact::from_constant(9.41e10, 70e3).unwrap();
+    /// assert!((c.linear_stiffness() / 1.2789e9 - 1.0).abs() < 1e-4);
+    /// assert!((c.static_compression() - 82.10e-6).abs() < 0.01e-6);
+    /// ```
     pub fn linear_stiffness(&self) -> f64 {
         1.5 * self.c_h.powf(2.0 / 3.0) * self.q0.cbrt()
     }

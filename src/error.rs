@@ -4,7 +4,7 @@
 //! parameter (with its TOML path, e.g. `track.pad_stiffness_n_per_m2`), the
 //! value with its unit and the bound it broke. Numerical failures of the
 //! solvers (which should not happen for valid input, and are reported rather
-//! than hidden when they do) are [`NumericalError`]s. [`Error`] gathers both
+//! than hidden when they do) are [`NumericalError`]s. [`Error`](enum@Error) gathers both
 //! together with configuration-file and I/O errors.
 
 use thiserror::Error;

@@ -42,7 +42,13 @@ use crate::wheelset::WheelsetModes;
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
-/// `(sin(x)/x)^2`, accurate near 0.
+/// `(sin(x)/x)^2`, accurate near 0: the spectrum of the unit hat function
+/// of half-width `dt` is `dt sinc2(omega dt / 2)`.
+///
+/// ```
+/// assert_eq!(wheelrail::green::sinc2(0.0), 1.0);
+/// assert!(wheelrail::green::sinc2(std::f64::consts::PI).abs() < 1e-30);
+/// ```
 #[inline]
 pub fn sinc2(x: f64) -> f64 {
     if x.abs() < 1e-4 {

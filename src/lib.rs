@@ -1,7 +1,71 @@
-//! wheelrail (crate docs written below)
+//! # wheelrail
+//!
+//! Vertical dynamic interaction between a railway wheelset and a slab track
+//! caused by short-pitch rail corrugation: the model of T. Mazilu, "A study on
+//! the wheelset/slab track vertical interaction" (Fiabilitate si Durabilitate,
+//! Supplement 1/2014), with a linearised frequency-domain model beside the
+//! non-linear time-domain solution and a validation harness that checks them
+//! against each other, against closed forms and against the paper.
+//!
+//! ## The model (MODEL.md)
+//!
+//! - [`wheelset`]: a free-free Timoshenko axle carrying six rigid bodies
+//!   (axle boxes, wheels, brake discs); symmetric modes by an exact
+//!   transfer-matrix frequency equation, checked against a Timoshenko finite
+//!   element model; modal receptance `alpha_w(omega)` and Green's function.
+//! - [`track`]: rail and half slab as two infinite Euler-Bernoulli beams on
+//!   Winkler layers (pad, ground); the moving-load receptance
+//!   `alpha_r(Omega, V)` by residues of the degree-8 wavenumber polynomial,
+//!   checked by quadrature; dispersion curves and the critical speed.
+//! - [`contact`]: the Hertz spring `Q = C_H delta^(3/2)` with loss of contact.
+//! - [`green`]: convolution weights of the wheel and rail Green's functions
+//!   for a piecewise-linear force; [`convolution`]: the exact fast blocked
+//!   FFT convolution and the direct reference sum; [`solver`]: the non-linear
+//!   march (one scalar Newton solve per step) and [`metrics`]: steady state
+//!   and results.
+//! - [`frequency`]: `dQ/r = 1 / (alpha_w + alpha_r + 1/k_H)`; [`study`]:
+//!   velocity sweeps; [`validation`] and [`report`]: the harness.
+//!
+//! Data flows one way: [`params`] (the TOML configuration) → [`system`]
+//! (the validated models, built once) → solvers → results → [`output`].
+//!
+//! ## Units and sign conventions
+//!
+//! SI units everywhere (m, kg, s, N, rad/s; frequencies in Hz are named
+//! `f`, angular frequencies `omega`); the unit is part of every
+//! configuration key and is stated in every doc comment. The conventions of
+//! MODEL.md hold throughout the crate:
+//!
+//! - vertical displacements are positive **downwards** (wheel `z_w`, rail
+//!   `z_r`, slab), measured from the static equilibrium;
+//! - the contact force `Q` is positive in compression, `Q0` is its static
+//!   value, `dQ = Q - Q0`;
+//! - the rail irregularity `r(x)` is the height of the running surface,
+//!   positive **upwards**; `x = V t` is the position of the contact;
+//!   the corrugation is `r(x) = a sin(2 pi x / lambda)`;
+//! - harmonic quantities are `Re{A e^{i omega t}}`, waves `e^{i(omega t - k x)}`;
+//!   receptances of passive systems then have `Im alpha <= 0` for `omega > 0`;
+//! - so `z_w = -g_w * dQ`, `z_r = +g_r * dQ`, and the compression is
+//!   `delta = delta_0 + z_w - z_r + r`.
+//!
+//! ## Example
+//!
+//! ```
+//! use wheelrail::params::Config;
+//! use wheelrail::system::System;
+//!
+//! let system = System::new(&Config::default()).unwrap();
+//! // linearised contact stiffness at 70 kN with C_H = 9.41e10 N/m^1.5
+//! let k_h = system.contact().linear_stiffness();
+//! assert!((k_h - 1.2789e9).abs() < 1e5);
+//! // track critical speed of the default slab track, m/s
+//! let v_cr = wheelrail::track::TrackModel::critical_speed(system.track());
+//! assert!((v_cr - 455.87).abs() < 0.01);
+//! ```
 
 // `!(x <= tol)` is used on purpose: it is true for NaN, so a NaN fails a check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+#![warn(missing_docs)]
 
 pub mod contact;
 pub mod convolution;

@@ -113,9 +113,9 @@ pub const PARAMETERS: &[ParameterSpec] = &[
         "body mass-moment of inertia about the horizontal axis normal to the axle (acts on the rotation)", "typical, calibrated (MODEL.md §9)"),
     // solver
     spec!("solver.time_step_s", "s", 1e-8, 1e-2,
-        "time step of the non-linear march (default: chosen from the excitation and the contact resonance)", "automatic"),
+        "time step of the non-linear march; at most min(T/20, 1/(10 f_res)) with T the corrugation period and f_res the contact resonance", "automatic: T/n, n = max(128, ceil(32 f_res T))"),
     spec!("solver.duration_s", "s", 1e-3, 1e3,
-        "simulated time of the march (default: chosen from the decay of the Green's functions)", "automatic"),
+        "simulated time of the march; the results are taken over its steady tail", "automatic: 16/(zeta_w omega_1) + 40 corrugation periods (the slowest wheelset mode decays by 1e-7)"),
     spec!("solver.steady_state_tolerance", "", 1e-12, 0.1,
         "steady state: largest change of the force extrema between any later cycle and the last, relative to the dynamic force amplitude", "1e-6"),
     // study
@@ -806,6 +806,11 @@ impl StudyParams {
 /// grid to within 1e-9 of a step), each rounded to 1e-9 m/s so that
 /// `10 + 7 * 0.1` prints as 10.7.
 ///
+/// ```
+/// let v = wheelrail::params::sweep_velocities(10.0, 100.0, 1.0).unwrap();
+/// assert_eq!((v.len(), v[0], v[90]), (91, 10.0, 100.0));
+/// ```
+///
 /// # Errors
 /// [`ParameterError::Inconsistent`] if `v2 < v1` or there would be more than
 /// [`MAX_SWEEP_POINTS`] velocities.
@@ -1139,7 +1144,13 @@ fn comment_for(path: &str) -> String {
     match spec(path) {
         Some(s) => {
             let unit = if s.unit.is_empty() { "-" } else { s.unit };
-            format!("# {} [{unit}]; default: {}", s.meaning, s.source)
+            format!(
+                "# {} [{unit}]; accepted {}..{}; default: {}",
+                s.meaning,
+                fmt_value(s.min),
+                fmt_value(s.max),
+                s.source
+            )
         }
         None => String::new(),
     }

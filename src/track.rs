@@ -308,6 +308,13 @@ impl SlabTrack {
     }
 
     /// Cut-on frequencies (dispersion at `k = 0`), Hz, ascending.
+    ///
+    /// ```
+    /// use wheelrail::params::TrackParams;
+    /// let t = wheelrail::track::SlabTrack::new(&TrackParams::default()).unwrap();
+    /// let f = t.cut_on_frequencies_hz();
+    /// assert!((f[0] - 62.77).abs() < 0.01 && (f[1] - 251.65).abs() < 0.01);
+    /// ```
     pub fn cut_on_frequencies_hz(&self) -> [f64; 2] {
         let w = self.dispersion(0.0);
         let tp = 2.0 * std::f64::consts::PI;
@@ -493,6 +500,12 @@ impl WinklerBeam {
 
     /// Static deflection under a point load `P` (N) at distance `x` (m),
     /// `w(x) = (P beta / 2k) e^{-beta|x|} (cos beta|x| + sin beta|x|)`.
+    ///
+    /// ```
+    /// // CASES.md §1: EI = 6.4e6 N m^2, k = 1e8 N/m^2, P = 70 kN
+    /// let b = wheelrail::track::WinklerBeam::new(6.4e6, 60.0, 1e8, 1.0).unwrap();
+    /// assert!((b.static_deflection(70e3, 0.0) - 4.920487e-4).abs() < 1e-10);
+    /// ```
     pub fn static_deflection(&self, p: f64, x: f64) -> f64 {
         let beta = (self.k / (4.0 * self.ei)).powf(0.25);
         let bx = beta * x.abs();

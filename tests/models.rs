@@ -5,6 +5,7 @@
 
 mod common;
 
+use approx::assert_relative_eq;
 use common::{num, nums, reference, rel};
 use num_complex::Complex64;
 use wheelrail::contact::{hertz_constant, Contact};
@@ -164,6 +165,7 @@ fn slab_track_cut_on_dispersion_and_critical_speed() {
     // MODEL.md §9: "track cut-on frequencies about 63 and 252 Hz; track critical speed about 456 m/s"
     let r = reference("closed_forms.toml");
     let cut = nums(&r, &["slab_track", "cut_on_hz"]);
+    // (rounded to 1 Hz in MODEL.md)
     assert!(
         (f[0] - cut[0]).abs() < 0.5 && (f[1] - cut[1]).abs() < 0.5,
         "{f:?}"
@@ -442,7 +444,11 @@ fn wheelset_fe_matches_transfer_matrix_up_to_5_khz() {
         );
     }
     // the rigid translation: 1/sqrt(M_ws)
-    assert!(rel(tmm[0].wheel_value, 1.0 / ws.total_mass().sqrt()) < 1e-15);
+    assert_relative_eq!(
+        tmm[0].wheel_value,
+        1.0 / ws.total_mass().sqrt(),
+        max_relative = 1e-15
+    );
 }
 
 /// The interdependent-interpolation element carries a constant shear
@@ -528,7 +534,7 @@ fn wheelset_receptance_identities() {
         let w = TWO_PI * f;
         let a = ws.receptance(w);
         let b = ws.receptance(-w);
-        assert!((b - a.conj()).norm() <= 1e-15 * a.norm());
+        assert_relative_eq!(b, a.conj(), max_relative = 1e-15);
     }
     // at low frequency the free rigid translation dominates: -2/(M w^2)
     let w = TWO_PI * 0.01;

@@ -144,10 +144,14 @@ enum Command {
     },
 }
 
-/// Loads `--config` or the defaults.
-pub fn load_config(path: &Option<PathBuf>) -> Result<Config, Error> {
+/// Loads `--config` or the defaults; a file that cannot be read is the
+/// user's error (exit status 2) like one that cannot be parsed.
+pub fn load_config(path: &Option<PathBuf>) -> anyhow::Result<Config> {
     match path {
-        Some(p) => Config::from_file(p),
+        Some(p) => Config::from_file(p).map_err(|e| match e {
+            Error::Io { path, source } => UsageError(format!("--config {path}: {source}")).into(),
+            other => other.into(),
+        }),
         None => Ok(Config::default()),
     }
 }
@@ -291,5 +295,128 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         Command::CriticalSpeed { config, json } => {
             models::critical_speed(&load_config(&config)?, json)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = self.0;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        }
+        fn pick<'a>(&mut self, xs: &[&'a str]) -> &'a str {
+            xs[(self.next() % xs.len() as u64) as usize]
+        }
+    }
+
+    const COMMANDS: &[&str] = &[
+        "study",
+        "sweep",
+        "run",
+        "validate",
+        "params",
+        "modes",
+        "receptance",
+        "critical-speed",
+        "bogus",
+        "",
+    ];
+    const FLAGS: &[&str] = &[
+        "--config",
+        "--velocity",
+        "--amplitude",
+        "--wavelength",
+        "--time-step",
+        "--duration",
+        "--engine",
+        "--out",
+        "--json",
+        "--freq",
+        "--from",
+        "--to",
+        "--step",
+        "--quick",
+        "--rebaseline",
+        "--help",
+        "-x",
+        "--",
+    ];
+    const VALUES: &[&str] = &[
+        "84", "0", "-1", "nan", "NaN", "inf", "-inf", "1e30", "1e-30", "30e-6", "0.08", "abc", "",
+        " ", "1,2,3", "100,,", "fast", "direct", "slow", "1e-5", "1e309", "0x10", "--json", "10",
+        "100", "1.5e2", "\u{0}", "1e-320", "-0",
+    ];
+
+    /// At least 100 000 generated command lines: the parser and the flag
+    /// checks never panic, and every refusal is one line.
+    #[test]
+    fn generated_command_lines_never_panic() {
+        let mut rng = Rng(42);
+        let n = 100_000;
+        let mut parsed = 0;
+        for _ in 0..n {
+            let mut args = vec!["wheelrail".to_string()];
+            let c = rng.pick(COMMANDS);
+            if !c.is_empty() {
+                args.push(c.to_string());
+            }
+            for _ in 0..(rng.next() % 6) {
+                args.push(rng.pick(FLAGS).to_string());
+                if !rng.next().is_multiple_of(4) {
+                    args.push(rng.pick(VALUES).to_string());
+                }
+            }
+            match Cli::try_parse_from(&args) {
+                Ok(cli) => {
+                    parsed += 1;
+                    // the flag-value checks of the commands that take them
+                    let mut cfg = Config::default();
+                    let r = match &cli.command {
+                        Command::Run { velocity, case, .. } => {
+                            case.apply(&mut cfg).and_then(|_| match velocity {
+                                Some(v) => {
+                                    parse_as_key("--velocity", v, "excitation.velocity_m_per_s")
+                                        .map(|_| Vec::new())
+                                }
+                                None => Ok(Vec::new()),
+                            })
+                        }
+                        Command::Sweep {
+                            from,
+                            to,
+                            step,
+                            case,
+                            ..
+                        } => case.apply(&mut cfg).and_then(|g| {
+                            parse_as_key("--from", from, "study.velocity_min_m_per_s")?;
+                            parse_as_key("--to", to, "study.velocity_max_m_per_s")?;
+                            parse_as_key("--step", step, "study.velocity_step_m_per_s")?;
+                            Ok(g)
+                        }),
+                        _ => Ok(Vec::new()),
+                    };
+                    if let Err(e) = r {
+                        let m = format!("{e:#}");
+                        assert!(!m.contains('\n') && is_usage(&e), "{args:?}: {m}");
+                    }
+                }
+                Err(e) => {
+                    // help and version are not errors; everything else has a first line
+                    let text = e.to_string();
+                    assert!(
+                        text.lines().next().is_some_and(|l| !l.is_empty()),
+                        "{args:?}"
+                    );
+                }
+            }
+        }
+        assert!(parsed > 1000 && parsed < n, "{parsed}");
     }
 }

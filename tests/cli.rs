@@ -1,0 +1,387 @@
+//! The command line as a user meets it: the JSON keys scripts rely on,
+//! bad input (exit status 2, one line on stderr, nothing on stdout, no file
+//! created or changed), atomic outputs, determinism across thread counts, a
+//! resumed sweep.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_wheelrail"))
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("run wheelrail")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("wheelrail-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).expect("JSON on stdout")
+}
+
+/// Asserts the behaviour on bad input.
+fn refused(args: &[&str], needle: &str) {
+    let o = run(args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    assert!(
+        o.stdout.is_empty(),
+        "{args:?}: stdout {:?}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: {err} (wanted {needle:?})");
+}
+
+#[test]
+fn params_prints_a_file_that_loads_back() {
+    let o = run(&["params"]);
+    assert!(o.status.success());
+    let d = tmp("params");
+    std::fs::create_dir_all(&d).unwrap();
+    let f = d.join("p.toml");
+    std::fs::write(&f, &o.stdout).unwrap();
+    let cfg = wheelrail::params::Config::from_file(&f).unwrap();
+    assert_eq!(cfg, wheelrail::params::Config::default());
+    // and the binary reads it
+    let m = json(&run(&["modes", "--config", f.to_str().unwrap(), "--json"]));
+    assert!(m["frequencies_hz"].is_array());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn model_commands_print_their_keys() {
+    let m = json(&run(&["modes", "--json"]));
+    let f: Vec<f64> = m["frequencies_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(f[0], 0.0);
+    assert!(
+        f.windows(2).all(|w| w[1] > w[0]) && f.len() >= 8 && *f.last().unwrap() <= 5000.0,
+        "{f:?}"
+    );
+    assert_eq!(m["fe_frequencies_hz"].as_array().unwrap().len(), f.len());
+
+    let r = json(&run(&[
+        "receptance",
+        "--velocity",
+        "84",
+        "--freq",
+        "100,1050",
+        "--json",
+    ]));
+    let p = &r["points"][1];
+    assert_eq!(p["f_hz"].as_f64(), Some(1050.0));
+    let c =
+        |k: &str| num_complex::Complex64::new(p[k][0].as_f64().unwrap(), p[k][1].as_f64().unwrap());
+    let k_h_inv = p["contact"].as_f64().unwrap();
+    let expect = 1.0 / (c("wheel") + c("rail") + k_h_inv);
+    assert!((c("force_per_roughness") - expect).norm() < 1e-12 * expect.norm());
+    assert!(c("rail").im < 0.0);
+    // the stationary receptance is allowed
+    assert!(run(&["receptance", "--velocity", "0", "--freq", "100"])
+        .status
+        .success());
+
+    let v = json(&run(&["critical-speed", "--json"]));
+    assert!((v["critical_speed_m_per_s"].as_f64().unwrap() - 455.87).abs() < 0.01);
+}
+
+#[test]
+fn run_json_and_out_files() {
+    let d = tmp("run");
+    let o = run(&[
+        "run",
+        "--velocity",
+        "60",
+        "--amplitude",
+        "10e-6",
+        "--duration",
+        "1",
+        "--json",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    let s = json(&o);
+    for k in [
+        "velocity_m_per_s",
+        "q0_n",
+        "q_max_n",
+        "q_min_n",
+        "asymmetry",
+        "dynamic_force_amplitude_n",
+        "loss_of_contact_fraction",
+        "time_step_s",
+        "steps",
+        "wall_time_s",
+        "setup_time_s",
+        "march_time_s",
+        "max_newton_iterations",
+        "fd_gap_relative",
+    ] {
+        assert!(s.get(k).is_some_and(|v| !v.is_null()), "missing {k}");
+    }
+    let csv = std::fs::read_to_string(d.join("time_history.csv")).unwrap();
+    assert!(csv.starts_with("t_s,x_m,roughness_m,z_wheel_m,z_rail_m,q_n\n"));
+    assert_eq!(csv.lines().count() as u64, s["steps"].as_u64().unwrap() + 1);
+    let sum: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(sum["summary"]["q_max_n"], s["q_max_n"]);
+    // no temporary files left
+    assert!(std::fs::read_dir(&d).unwrap().all(|e| !e
+        .unwrap()
+        .file_name()
+        .to_string_lossy()
+        .contains(".tmp")));
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+fn write(dir: &Path, name: &str, text: &[u8]) -> String {
+    std::fs::create_dir_all(dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn bad_input_is_refused_with_one_line_and_status_2() {
+    let d = tmp("bad");
+    refused(
+        &["receptance", "--velocity", "500", "--freq", "100"],
+        "critical speed 455.87",
+    );
+    refused(&["receptance", "--velocity", "84", "--freq", "0"], "--freq");
+    refused(
+        &["receptance", "--velocity", "84", "--freq", "abc"],
+        "--freq",
+    );
+    refused(
+        &["receptance", "--velocity", "nan", "--freq", "100"],
+        "--velocity",
+    );
+    refused(
+        &["run", "--amplitude", "-1"],
+        "--amplitude = -1 m must be > 0",
+    );
+    refused(&["run", "--amplitude", "nan"], "--amplitude");
+    refused(&["run", "--wavelength", "1e30"], "--wavelength");
+    refused(&["run", "--time-step", "1e-4"], "--time-step");
+    refused(&["run", "--duration", "0.005"], "--duration");
+    refused(&["run", "--velocity", "460"], "critical speed");
+    refused(&["run", "--engine", "slow"], "--engine");
+    refused(&["run", "--bogus"], "--bogus");
+    refused(
+        &["sweep", "--from", "10", "--to", "500", "--step", "10"],
+        "critical speed",
+    );
+    refused(
+        &["sweep", "--from", "10", "--to", "5", "--step", "1"],
+        "below its start",
+    );
+    refused(
+        &["modes", "--config", "/nonexistent/c.toml"],
+        "/nonexistent/c.toml",
+    );
+    let typo = write(&d, "typo.toml", b"[track]\npad_stifness_n_per_m2 = 1e8\n");
+    refused(
+        &["modes", "--config", &typo],
+        "did you mean `pad_stiffness_n_per_m2`",
+    );
+    let nan = write(&d, "nan.toml", b"[contact]\nstatic_load_n = nan\n");
+    refused(
+        &["critical-speed", "--config", &nan],
+        "contact.static_load_n = NaN N is not a finite number",
+    );
+    let trunc = write(&d, "trunc.toml", b"[track]\nrail_mass_kg_per_m = ");
+    refused(&["modes", "--config", &trunc], "trunc.toml:2:");
+    let dup = write(
+        &d,
+        "dup.toml",
+        b"[track]\nrail_mass_kg_per_m = 60.0\nrail_mass_kg_per_m = 61.0\n",
+    );
+    refused(&["modes", "--config", &dup], "dup.toml:3:");
+    let ty = write(
+        &d,
+        "type.toml",
+        b"[track]\nrail_mass_kg_per_m = \"sixty\"\n",
+    );
+    refused(&["modes", "--config", &ty], "type.toml:2:");
+    let bytes = write(&d, "bytes.toml", b"[track]\n\xff\xfe\n");
+    refused(&["modes", "--config", &bytes], "not valid UTF-8");
+    let body = write(&d, "body.toml", b"[[wheelset.bodies]]\nrole = \"wheel\"\nposition_m = 0.36\nmass_kg = 310.0\ninertia_kg_m2 = 15.5\n");
+    refused(&["modes", "--config", &body], "asymmetric body layout");
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn a_failing_run_creates_and_changes_no_file() {
+    let d = tmp("keep");
+    // bad input: the directory is not even created
+    let o = run(&["run", "--amplitude", "-1", "--out", d.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!d.exists());
+    // an earlier result survives a run that fails late (no steady state)
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::write(d.join("summary.json"), b"earlier").unwrap();
+    std::fs::write(d.join("time_history.csv"), b"earlier").unwrap();
+    let o = run(&["run", "--duration", "0.02", "--out", d.to_str().unwrap()]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no steady state"));
+    assert_eq!(std::fs::read(d.join("summary.json")).unwrap(), b"earlier");
+    assert_eq!(
+        std::fs::read(d.join("time_history.csv")).unwrap(),
+        b"earlier"
+    );
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 2);
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+fn without_timings(mut v: serde_json::Value) -> serde_json::Value {
+    fn strip(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                m.retain(|k, _| !k.ends_with("time_s") && k != "wall_time_s");
+                m.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    strip(&mut v);
+    v
+}
+
+#[test]
+fn results_are_bit_identical_across_runs_and_thread_counts() {
+    let (d1, d2) = (tmp("det1"), tmp("det2"));
+    let args = |d: &Path| -> Vec<String> {
+        [
+            "sweep",
+            "--from",
+            "60",
+            "--to",
+            "90",
+            "--step",
+            "10",
+            "--duration",
+            "1",
+            "--json",
+            "--out",
+            d.to_str().unwrap(),
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    };
+    let o1 = bin()
+        .args(args(&d1))
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .unwrap();
+    let o2 = bin()
+        .args(args(&d2))
+        .env("RAYON_NUM_THREADS", "2")
+        .output()
+        .unwrap();
+    let (j1, j2) = (json(&o1), json(&o2));
+    assert_eq!(j1["rows"].as_array().unwrap().len(), 4);
+    assert!(j1["critical_velocity_m_per_s"].as_f64().is_some());
+    assert_eq!(
+        without_timings(j1["rows"].clone()),
+        without_timings(j2["rows"].clone())
+    );
+    assert_eq!(
+        std::fs::read(d1.join("sweep.csv")).unwrap(),
+        std::fs::read(d2.join("sweep.csv")).unwrap()
+    );
+    // and a second run of run --json gives the same numbers
+    let a = json(&run(&[
+        "run",
+        "--velocity",
+        "70",
+        "--duration",
+        "1",
+        "--json",
+    ]));
+    let b = json(&run(&[
+        "run",
+        "--velocity",
+        "70",
+        "--duration",
+        "1",
+        "--json",
+    ]));
+    assert_eq!(without_timings(a), without_timings(b));
+    let _ = std::fs::remove_dir_all(&d1);
+    let _ = std::fs::remove_dir_all(&d2);
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_and_gives_the_same_csv() {
+    let d = tmp("resume");
+    let args = [
+        "sweep",
+        "--from",
+        "70",
+        "--to",
+        "90",
+        "--step",
+        "5",
+        "--duration",
+        "1",
+        "--out",
+        d.to_str().unwrap(),
+    ];
+    let first = run(&args);
+    assert!(first.status.success());
+    let full = std::fs::read(d.join("sweep.csv")).unwrap();
+    // as if killed after three velocities: two results missing, a stray temporary file
+    let points = d.join("points");
+    let mut files: Vec<_> = std::fs::read_dir(&points)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    std::fs::remove_file(&files[1]).unwrap();
+    std::fs::remove_file(&files[4]).unwrap();
+    std::fs::write(points.join(".v0085.0000.json.tmp-1"), b"{\"trunc").unwrap();
+    std::fs::remove_file(d.join("sweep.csv")).unwrap();
+    let again = run(&args);
+    assert!(again.status.success());
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert!(err.contains("resuming: 3 of 5"), "{err}");
+    assert_eq!(std::fs::read(d.join("sweep.csv")).unwrap(), full);
+    assert!(!points.join(".v0085.0000.json.tmp-1").exists());
+    // other inputs do not reuse the stored points
+    let other = run(&[
+        "sweep",
+        "--from",
+        "70",
+        "--to",
+        "90",
+        "--step",
+        "5",
+        "--duration",
+        "1",
+        "--amplitude",
+        "20e-6",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(!String::from_utf8_lossy(&other.stderr).contains("resuming"));
+    std::fs::remove_dir_all(&d).unwrap();
+}
