@@ -125,11 +125,7 @@ fn bench_march(c: &mut Criterion) {
     let solver = Solver::new(&sys, run).expect("solver");
     let g = solver.kernels().combined.clone();
     let ct = sys.contact();
-    let mc = MarchContact {
-        c_h: ct.hertz_constant(),
-        q_ref: ct.static_load(),
-        delta_ref: ct.static_compression(),
-    };
+    let mc = MarchContact::about_static_load(ct);
     let om = 2.0 * std::f64::consts::PI * run.excitation_hz;
     let mut group = c.benchmark_group("march");
     for log2n in [14u32, 16, 18] {

@@ -55,16 +55,21 @@ pub const RESONANCE_SEARCH_MIN_HZ: f64 = 10.0;
 /// Highest frequency of the contact-resonance search, Hz.
 pub const RESONANCE_SEARCH_MAX_HZ: f64 = 5000.0;
 
-/// The frequency (Hz) of the largest `|dQ/r|` at velocity `v` over the band
-/// `[f1, f2]` Hz: a scan on a logarithmic grid of 400 points brackets the
-/// largest sample, golden-section search refines it to 1e-9 relative.
-///
-/// # Errors
-/// As [`receptance_point`].
-pub fn peak_in_band(system: &System, v: f64, f1: f64, f2: f64) -> Result<(f64, f64), Error> {
+/// Maximises `|dQ/r|(f, v(f))` over `x in [x1, x2]` with `f = freq(x)`,
+/// `v = vel(f)`: a scan of 400 points brackets the largest sample,
+/// golden-section search refines it to `xtol`; returns `(f, |dQ/r|)`.
+fn max_force_transfer(
+    system: &System,
+    x1: f64,
+    x2: f64,
+    xtol: f64,
+    freq: impl Fn(f64) -> f64,
+    vel: impl Fn(f64) -> f64,
+) -> Result<(f64, f64), Error> {
     let mut err: Option<Error> = None;
-    let mut value = |lf: f64| -> f64 {
-        match receptance_point(system, lf.exp(), v) {
+    let mut value = |x: f64| -> f64 {
+        let f = freq(x);
+        match receptance_point(system, f, vel(f)) {
             Ok(p) => p.force_per_roughness.norm(),
             Err(e) => {
                 err.get_or_insert(e);
@@ -72,19 +77,22 @@ pub fn peak_in_band(system: &System, v: f64, f1: f64, f2: f64) -> Result<(f64, f
             }
         }
     };
-    let res = crate::numerics::bracketed_max(
-        &mut value,
-        f1.ln(),
-        f2.ln(),
-        400,
-        1e-9,
-        "force-transfer peak",
-    );
+    let res = crate::numerics::bracketed_max(&mut value, x1, x2, 400, xtol, "force-transfer peak");
     if let Some(e) = err {
         return Err(e);
     }
-    let (lf, v) = res?;
-    Ok((lf.exp(), v))
+    let (x, v) = res?;
+    Ok((freq(x), v))
+}
+
+/// The frequency (Hz) of the largest `|dQ/r|` at velocity `v` over the band
+/// `[f1, f2]` Hz (scan on a logarithmic grid of 400 points, then
+/// golden-section search to 1e-9 in `ln f`), and the value there (N/m).
+///
+/// # Errors
+/// As [`receptance_point`].
+pub fn peak_in_band(system: &System, v: f64, f1: f64, f2: f64) -> Result<(f64, f64), Error> {
+    max_force_transfer(system, f1.ln(), f2.ln(), 1e-9, f64::exp, |_| v)
 }
 
 /// The contact resonance at velocity `v`: the peak of `|dQ/r|` between
@@ -182,28 +190,7 @@ pub fn sweep_peak(
     v_max: f64,
 ) -> Result<SweepPeak, Error> {
     let (f1, f2) = (v_min / wavelength, v_max / wavelength);
-    let mut err: Option<Error> = None;
-    let mut value = |f: f64| -> f64 {
-        match receptance_point(system, f, f * wavelength) {
-            Ok(p) => p.force_per_roughness.norm(),
-            Err(e) => {
-                err.get_or_insert(e);
-                f64::NAN
-            }
-        }
-    };
-    let res = crate::numerics::bracketed_max(
-        &mut value,
-        f1,
-        f2,
-        400,
-        1e-9 * f2,
-        "force-transfer peak along the sweep",
-    );
-    if let Some(e) = err {
-        return Err(e);
-    }
-    let (f, v) = res?;
+    let (f, v) = max_force_transfer(system, f1, f2, 1e-9 * f2, |x| x, |f| f * wavelength)?;
     let h = (f2 - f1) / 399.0;
     Ok(SweepPeak {
         f_hz: f,

@@ -511,14 +511,15 @@ impl Kernels {
     ) -> Result<Self, Error> {
         let wheel = wheel_weights(modes, dt, n);
         let tg = TrackGreen::new(track, v, dt, n, opts)?;
-        let rail = tg.weights().to_vec();
+        let rail_diagnostics = tg.diagnostics();
+        let rail = tg.weights;
         let combined: Vec<f64> = wheel.iter().zip(&rail).map(|(a, b)| a + b).collect();
         Ok(Kernels {
             dt,
             wheel: Arc::new(wheel),
             rail: Arc::new(rail),
             combined: Arc::new(combined),
-            rail_diagnostics: tg.diagnostics(),
+            rail_diagnostics,
         })
     }
 }

@@ -237,6 +237,16 @@ pub struct ResolvedRun {
     pub steady_state_tolerance: f64,
 }
 
+impl ResolvedRun {
+    /// The roughness under the contact at the steps, `a sin(2 pi f t_n)`, m.
+    pub fn roughness(&self, amplitude: f64) -> Vec<f64> {
+        let omega = 2.0 * std::f64::consts::PI * self.excitation_hz;
+        (0..self.steps)
+            .map(|i| amplitude * (omega * i as f64 * self.dt).sin())
+            .collect()
+    }
+}
+
 /// Statistics of a march.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct MarchStats {
@@ -258,6 +268,17 @@ pub struct MarchContact {
     pub q_ref: f64,
     /// Compression at the reference state, m (`delta_0`; 0 from the unloaded state).
     pub delta_ref: f64,
+}
+
+impl MarchContact {
+    /// The march about the static equilibrium: `(Q0, delta_0)` of `contact`.
+    pub fn about_static_load(contact: &Contact) -> Self {
+        MarchContact {
+            c_h: contact.hertz_constant(),
+            q_ref: contact.static_load(),
+            delta_ref: contact.static_compression(),
+        }
+    }
 }
 
 /// Solves `delta + a delta^1.5 = b` for `delta > 0` (`b > 0`, `a > 0`) by
@@ -547,18 +568,10 @@ impl<'s> Solver<'s> {
         let total = Instant::now();
         let r = &self.run;
         let n = r.steps;
-        let contact = self.system.contact();
-        let omega = 2.0 * std::f64::consts::PI * r.excitation_hz;
-        let roughness: Vec<f64> = (0..n)
-            .map(|i| amplitude * (omega * i as f64 * r.dt).sin())
-            .collect();
+        let roughness = r.roughness(amplitude);
         let mut q = vec![0.0; n];
         let mut delta = vec![0.0; n];
-        let mc = MarchContact {
-            c_h: contact.hertz_constant(),
-            q_ref: contact.static_load(),
-            delta_ref: contact.static_compression(),
-        };
+        let mc = MarchContact::about_static_load(self.system.contact());
         let g = &self.kernels.combined;
         let start = Instant::now();
         let stats = match (&self.plan, r.engine) {

@@ -120,11 +120,7 @@ fn no_allocation_in_the_solver_march() {
     let g = solver.kernels().combined.clone();
     let n = run.steps;
     let c = sys.contact();
-    let mc = MarchContact {
-        c_h: c.hertz_constant(),
-        q_ref: c.static_load(),
-        delta_ref: c.static_compression(),
-    };
+    let mc = MarchContact::about_static_load(c);
     let drive: Vec<f64> = (0..n).map(|i| 80e-6 * (0.05 * i as f64).sin()).collect();
     let plan = FastConvolutionPlan::new(&g, n).expect("plan");
     let mut fast = FastConvolution::new(&plan);

@@ -195,15 +195,8 @@ fn fast_and_direct_marches_agree_through_loss_of_contact() {
     let g = solver.kernels().combined.clone();
     let n = run.steps;
     let c = sys.contact();
-    let mc = MarchContact {
-        c_h: c.hertz_constant(),
-        q_ref: c.static_load(),
-        delta_ref: c.static_compression(),
-    };
-    let om = TWO_PI * run.excitation_hz;
-    let drive: Vec<f64> = (0..n)
-        .map(|i| s.amplitude * (om * i as f64 * run.dt).sin())
-        .collect();
+    let mc = MarchContact::about_static_load(c);
+    let drive = run.roughness(s.amplitude);
     let plan = FastConvolutionPlan::new(&g, n).unwrap();
     let mut fast = FastConvolution::new(&plan);
     let mut direct = DirectConvolution::new(&g, n).unwrap();

@@ -378,15 +378,8 @@ pub fn evaluate(ctx: &Context, spec: &CaseSpec) -> Result<Measured, Error> {
             let g = solver.kernels().combined.clone();
             let n = run.steps;
             let c = sys.contact();
-            let mc = MarchContact {
-                c_h: c.hertz_constant(),
-                q_ref: c.static_load(),
-                delta_ref: c.static_compression(),
-            };
-            let om = TWO_PI * run.excitation_hz;
-            let drive: Vec<f64> = (0..n)
-                .map(|i| s.amplitude * (om * i as f64 * run.dt).sin())
-                .collect();
+            let mc = MarchContact::about_static_load(c);
+            let drive = run.roughness(s.amplitude);
             let conv_err = |e: crate::convolution::ConvolutionError| {
                 Error::Numerical(NumericalError::CheckFailed {
                     what: "convolution engine",
