@@ -51,6 +51,9 @@ pub const DEFAULT_STEPS_PER_RESONANCE: f64 = 32.0;
 pub const MAX_STEPS: usize = 1 << 22;
 /// Newton iterations allowed per step.
 pub const MAX_NEWTON_ITERATIONS: usize = 60;
+/// Newton iterations from the previous compression before starting again
+/// from the upper bound of the root.
+const RESTART_AFTER: usize = 8;
 /// The default duration lets the slowest wheelset mode decay by this factor
 /// before the steady window.
 const TRANSIENT_DECAY: f64 = 1e-7;
@@ -282,16 +285,20 @@ impl MarchContact {
 }
 
 /// Solves `delta + a delta^1.5 = b` for `delta > 0` (`b > 0`, `a > 0`) by
-/// Newton's method from `start` (used if the residual there is >= 0, else
-/// from `b`); returns `(delta, iterations)`.
+/// Newton's method; returns `(delta, iterations, converged)`.
+///
+/// The function is increasing and convex, so Newton's iterates decrease
+/// monotonically to the root from any point where the residual is `>= 0`.
+/// The march starts from the previous step's compression when it is such a
+/// point (two or three iterations); otherwise, or if that start turns out
+/// slow, from `min(b, (b/a)^(2/3))`, an upper bound within a factor 1.6 of
+/// the root in every regime.
 #[inline]
 fn solve_compression(a: f64, b: f64, start: f64) -> (f64, usize, bool) {
     let f = |d: f64| d + a * d * d.sqrt() - b;
-    let mut d = if start > 0.0 && start < b && f(start) >= 0.0 {
-        start
-    } else {
-        b
-    };
+    let bound = || b.min((b / a).powf(2.0 / 3.0));
+    let mut from_start = start > 0.0 && start < b && f(start) >= 0.0;
+    let mut d = if from_start { start } else { bound() };
     for it in 1..=MAX_NEWTON_ITERATIONS {
         let s = d.sqrt();
         let r = d + a * d * s - b;
@@ -300,12 +307,14 @@ fn solve_compression(a: f64, b: f64, start: f64) -> (f64, usize, bool) {
         }
         let step = r / (1.0 + 1.5 * a * s);
         let dn = d - step;
-        if !(dn > 0.0) {
-            // the root is below the representable step: at most one ulp above 0
-            return (d.min(b) * 0.5, it, true);
-        }
-        if step <= 4.0 * f64::EPSILON * d {
+        if step <= 4.0 * f64::EPSILON * d && dn > 0.0 {
             return (dn, it, true);
+        }
+        if !(dn > 0.0) || (from_start && it == RESTART_AFTER) {
+            // a far start: begin again from the bound (never twice)
+            from_start = false;
+            d = bound();
+            continue;
         }
         d = dn;
     }
@@ -775,4 +784,37 @@ pub fn moving_load_from_rest<T: TrackModel + ?Sized>(
     }
     let z_rail = causal_convolution_full(&kernels.rail, &q);
     Ok((q, z_rail))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Newton on `delta + a delta^1.5 = b` converges for every scale the
+    /// march can meet (and far beyond), monotonically from any start, to a
+    /// root that satisfies the equation to rounding.
+    #[test]
+    fn newton_converges_for_extreme_coefficients() {
+        let mut worst_it = 0;
+        for ea in -40..=40 {
+            for eb in -40..=10 {
+                for start in [0.0, 0.5, 2.0] {
+                    let a = 10f64.powi(ea) * 1.7;
+                    let b = 10f64.powi(eb) * 0.9;
+                    let (d, it, ok) = solve_compression(a, b, start * b);
+                    assert!(
+                        ok && d > 0.0 && d <= b,
+                        "a = {a:e}, b = {b:e}: {d:e} after {it}"
+                    );
+                    let r = d + a * d * d.sqrt() - b;
+                    assert!(
+                        r.abs() <= 1e-14 * b || it == 1,
+                        "a = {a:e}, b = {b:e}: residual {r:e}"
+                    );
+                    worst_it = worst_it.max(it);
+                }
+            }
+        }
+        assert!(worst_it < MAX_NEWTON_ITERATIONS, "{worst_it}");
+    }
 }
