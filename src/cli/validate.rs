@@ -49,17 +49,9 @@ pub fn validate_command(
     quick: bool,
     rebaseline: Option<PathBuf>,
 ) -> anyhow::Result<bool> {
-    let (v, ctx) = validate(cfg, quick, None)?;
-    write_report(out, &v, &ctx)?;
-    print_table(&v);
-    println!(
-        "report: {}/report.md, {}/report.html, {}/summary.json",
-        out.display(),
-        out.display(),
-        out.display()
-    );
-    if let Some(dir) = rebaseline {
-        if !ctx.is_default {
+    // refuse a bad --rebaseline before any work or output
+    if let Some(dir) = &rebaseline {
+        if *cfg != Config::default() {
             return Err(
                 UsageError("--rebaseline needs the built-in default configuration".into()).into(),
             );
@@ -76,6 +68,17 @@ pub fn validate_command(
             ))
             .into());
         }
+    }
+    let (v, ctx) = validate(cfg, quick, None)?;
+    write_report(out, &v, &ctx)?;
+    print_table(&v);
+    println!(
+        "report: {}/report.md, {}/report.html, {}/summary.json",
+        out.display(),
+        out.display(),
+        out.display()
+    );
+    if let Some(dir) = rebaseline {
         let values = rebaseline_values(&v);
         let path = dir.join("regression.json");
         write_atomic(
