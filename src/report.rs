@@ -14,15 +14,19 @@ use crate::validation::{CaseResult, Category, Comparison, Context, Validation, S
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
+/// Seven significant digits, scientific outside `[1e-3, 1e5)`.
 fn fmt(x: f64) -> String {
     if x.is_nan() {
         "NaN".into()
+    } else if x.is_infinite() {
+        if x > 0.0 { "inf" } else { "-inf" }.into()
     } else if x == 0.0 {
         "0".into()
     } else if x.abs() >= 1e5 || x.abs() < 1e-3 {
         format!("{x:.6e}")
     } else {
-        format!("{x:.6}")
+        let prec = (6 - x.abs().log10().floor() as i32).max(0) as usize;
+        format!("{x:.prec$}")
     }
 }
 
@@ -432,7 +436,7 @@ pub fn markdown(v: &Validation, ctx: &Context, figs: &[Figure]) -> String {
         let loose = c.rel_tol.unwrap_or(0.0) > 1e-3
             || (c.expected != 0.0 && c.abs_tol.unwrap_or(0.0) / c.expected.abs() > 1e-3);
         s.push_str(&format!(
-            "- **{base}**{}: {} Source: {}.{}\n",
+            "- **{base}**{}: {}; source: {}{}\n",
             if loose { " (tolerance above 1e-3)" } else { "" },
             c.reason,
             c.source,
