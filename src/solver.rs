@@ -51,6 +51,10 @@ pub const DEFAULT_STEPS_PER_RESONANCE: f64 = 32.0;
 pub const MAX_STEPS: usize = 1 << 22;
 /// Newton iterations allowed per step.
 pub const MAX_NEWTON_ITERATIONS: usize = 60;
+/// Newton stops once a step is below this fraction of the compression: the
+/// error after it is at most `f''/(2 f') e^2 <= e^2 / (4 delta)`, i.e.
+/// `2.5e-17 delta`, below half an ulp (quadratic convergence).
+const NEWTON_STEP_TOL: f64 = 1e-8;
 /// Newton iterations from the previous compression before starting again
 /// from the upper bound of the root.
 const RESTART_AFTER: usize = 8;
@@ -287,31 +291,38 @@ impl MarchContact {
 /// Solves `delta + a delta^1.5 = b` for `delta > 0` (`b > 0`, `a > 0`) by
 /// Newton's method; returns `(delta, iterations, converged)`.
 ///
-/// The function is increasing and convex, so Newton's iterates decrease
-/// monotonically to the root from any point where the residual is `>= 0`.
-/// The march starts from the previous step's compression when it is such a
-/// point (two or three iterations); otherwise, or if that start turns out
-/// slow, from `min(b, (b/a)^(2/3))`, an upper bound within a factor 1.6 of
-/// the root in every regime.
+/// The function is increasing and convex, so from any point where the
+/// residual is `>= 0` the iterates decrease monotonically to the root. The
+/// march starts from the previous step's compression when it is such a point
+/// (two or three iterations), otherwise from an upper bound of the root
+/// within a factor 2 of it: `b` where the linear term dominates
+/// (`a sqrt(b) <= 1`), `(b/a)^(2/3)` where the Hertz term does. A start that
+/// turns out slow (only for coefficients far outside the model's range) is
+/// replaced by that bound once.
 #[inline]
 fn solve_compression(a: f64, b: f64, start: f64) -> (f64, usize, bool) {
-    let f = |d: f64| d + a * d * d.sqrt() - b;
-    let bound = || b.min((b / a).powf(2.0 / 3.0));
-    let mut from_start = start > 0.0 && start < b && f(start) >= 0.0;
+    let bound = || {
+        if a * b.sqrt() <= 1.0 {
+            b
+        } else {
+            b.min((b / a).powf(2.0 / 3.0))
+        }
+    };
+    let mut from_start = start > 0.0 && start < b && start + a * start * start.sqrt() >= b;
     let mut d = if from_start { start } else { bound() };
     for it in 1..=MAX_NEWTON_ITERATIONS {
         let s = d.sqrt();
         let r = d + a * d * s - b;
         if r <= 0.0 {
+            // at the root to rounding (the iterates come from above)
             return (d, it, true);
         }
         let step = r / (1.0 + 1.5 * a * s);
         let dn = d - step;
-        if step <= 4.0 * f64::EPSILON * d && dn > 0.0 {
+        if step <= NEWTON_STEP_TOL * d {
             return (dn, it, true);
         }
-        if !(dn > 0.0) || (from_start && it == RESTART_AFTER) {
-            // a far start: begin again from the bound (never twice)
+        if from_start && it == RESTART_AFTER {
             from_start = false;
             d = bound();
             continue;
