@@ -46,6 +46,9 @@ fn tolerance_text(c: &CaseResult) -> String {
     format!("{cmp} {}", parts.join(", "))
 }
 
+/// A labelled complex curve over frequency (Hz): legend, style, points.
+type Curve = (String, Style, Vec<(f64, num_complex::Complex64)>);
+
 /// A named figure: file stem, caption, SVG text.
 pub struct Figure {
     /// File stem (`<stem>.svg`).
@@ -114,64 +117,62 @@ pub fn figures(ctx: &Context) -> Result<Vec<Figure>, Error> {
         svg: render_svg(&c)?,
     });
 
-    // 2. receptances
-    let mut wheel = Vec::new();
-    let mut rail0 = Vec::new();
-    let mut rail84 = Vec::new();
-    let mut ph_w = Vec::new();
-    let mut ph_r0 = Vec::new();
-    let mut ph_r84 = Vec::new();
+    // 2. receptances: the same three curves as magnitude and as phase
     let vref = cfg.excitation.velocity_m_per_s;
+    let mut curves: [Curve; 3] = [
+        ("wheel alpha_w".into(), Style::Line, Vec::new()),
+        ("rail alpha_r, V = 0".into(), Style::Dashed, Vec::new()),
+        (
+            format!("rail alpha_r, V = {vref} m/s"),
+            Style::Line,
+            Vec::new(),
+        ),
+    ];
     for i in 0..=800 {
         let f = 10.0 * 500f64.powf(i as f64 / 800.0);
         let w = TWO_PI * f;
-        let aw = sys.wheel_receptance(w);
-        let ar0 = sys.rail_receptance(w, 0.0)?;
-        let arv = sys.rail_receptance(w, vref)?;
-        wheel.push((f, aw.norm()));
-        rail0.push((f, ar0.norm()));
-        rail84.push((f, arv.norm()));
-        ph_w.push((f, aw.arg().to_degrees()));
-        ph_r0.push((f, ar0.arg().to_degrees()));
-        ph_r84.push((f, arv.arg().to_degrees()));
+        curves[0].2.push((f, sys.wheel_receptance(w)));
+        curves[1].2.push((f, sys.rail_receptance(w, 0.0)?));
+        curves[2].2.push((f, sys.rail_receptance(w, vref)?));
     }
+    let chart_of =
+        |title: &str, y_label: &str, y_log: bool, part: fn(num_complex::Complex64) -> f64| {
+            curves.iter().enumerate().fold(
+                Chart::new(title, "frequency [Hz]", y_label).log(true, y_log),
+                |c, (k, (label, style, pts))| {
+                    c.with(Series::new(
+                        label,
+                        pts.iter().map(|(f, a)| (*f, part(*a))).collect(),
+                        *style,
+                        k.min(1),
+                    ))
+                },
+            )
+        };
     let kh = sys.contact().linear_stiffness();
-    let contact_line = vec![(10.0, 1.0 / kh), (5000.0, 1.0 / kh)];
-    // the x axis of log plots ends at the data (render_svg pads log ranges)
-    let c = Chart::new(
+    let c = chart_of(
         "Receptances at the contact: magnitude",
-        "frequency [Hz]",
         "|receptance| [m/N]",
+        true,
+        |a| a.norm(),
     )
-    .log(true, true)
-    .with(Series::new("wheel alpha_w", wheel, Style::Line, 0))
-    .with(Series::new("rail alpha_r, V = 0", rail0, Style::Dashed, 1))
     .with(Series::new(
-        &format!("rail alpha_r, V = {vref} m/s"),
-        rail84,
-        Style::Line,
-        1,
-    ))
-    .with(Series::new("contact 1/k_H", contact_line, Style::Dashed, 5));
+        "contact 1/k_H",
+        vec![(10.0, 1.0 / kh), (5000.0, 1.0 / kh)],
+        Style::Dashed,
+        5,
+    ));
     figs.push(Figure {
         stem: "receptance_magnitude".into(),
         caption: "Magnitude of the wheel receptance, the moving-load rail receptance (stationary and at the reference velocity) and the contact flexibility.".into(),
         svg: render_svg(&c)?,
     });
-    let mut c = Chart::new(
+    let mut c = chart_of(
         "Receptances at the contact: phase",
-        "frequency [Hz]",
         "phase [deg]",
-    )
-    .log(true, false)
-    .with(Series::new("wheel alpha_w", ph_w, Style::Line, 0))
-    .with(Series::new("rail alpha_r, V = 0", ph_r0, Style::Dashed, 1))
-    .with(Series::new(
-        &format!("rail alpha_r, V = {vref} m/s"),
-        ph_r84,
-        Style::Line,
-        1,
-    ));
+        false,
+        |a| a.arg().to_degrees(),
+    );
     c.y_range = Some((-185.0, 185.0));
     figs.push(Figure {
         stem: "receptance_phase".into(),

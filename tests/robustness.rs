@@ -450,13 +450,16 @@ fn the_march_never_produces_nan_or_inf() {
                     100.0 * r.summary.loss_of_contact_fraction,
                     r.summary.max_newton_iterations
                 );
+                if a >= 1e-3 {
+                    assert!(
+                        r.summary.loss_of_contact_fraction > 0.5,
+                        "the 1 mm case must fly most of the cycle"
+                    );
+                }
             }
-            Err(e) => {
-                // a clear error is acceptable, a NaN is not
-                let m = e.to_string();
-                assert!(!m.contains("NaN"), "{m}");
-                eprintln!("V = {v}, a = {a}, lambda = {l}: {m}");
-            }
+            // each of these cases runs to a steady state (measured); an error
+            // here would be a regression, not an acceptable outcome
+            Err(e) => panic!("V = {v}, a = {a}, lambda = {l}: {e}"),
         }
     }
 }

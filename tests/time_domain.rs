@@ -9,9 +9,7 @@ mod common;
 use common::{num, nums, reference, rel};
 use num_complex::Complex64;
 use wheelrail::contact::Contact;
-use wheelrail::convolution::{
-    CausalConvolution, DirectConvolution, FastConvolution, FastConvolutionPlan,
-};
+use wheelrail::convolution::{DirectConvolution, FastConvolution, FastConvolutionPlan};
 use wheelrail::green::{sinc2, wheel_weights, GreenOptions, TrackGreen};
 use wheelrail::params::{Config, Engine, TrackParams};
 use wheelrail::quad;
@@ -397,6 +395,4 @@ fn engines_agree_on_the_summary() {
     let direct = Solver::new(&sys, run).unwrap().run(s.amplitude).unwrap();
     assert!(rel(fast.summary.q_max_n, direct.summary.q_max_n) < 1e-12);
     assert!(rel(fast.summary.q_min_n, direct.summary.q_min_n) < 1e-12);
-    let _ = fast.history.q.len();
-    let _ = CausalConvolution::len(&DirectConvolution::new(&[0.0, 1.0], 2).unwrap());
 }

@@ -220,18 +220,6 @@ pub fn main() -> ExitCode {
     }
 }
 
-/// A run whose checks failed (exit status 1, the report says which).
-#[derive(Debug)]
-pub struct ChecksFailed(pub String);
-
-impl std::fmt::Display for ChecksFailed {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for ChecksFailed {}
-
 fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Study { config, out } => {
@@ -239,7 +227,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if study::study_command(&cfg, &out)? {
                 Ok(())
             } else {
-                Err(ChecksFailed("some velocities of the sweep failed (see above)".into()).into())
+                Err(anyhow::anyhow!(
+                    "some velocities of the sweep failed (see above)"
+                ))
             }
         }
         Command::Sweep {
@@ -255,7 +245,9 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if sweep::sweep_command(cfg, &from, &to, &step, &case, out, json)? {
                 Ok(())
             } else {
-                Err(ChecksFailed("some velocities of the sweep failed (see above)".into()).into())
+                Err(anyhow::anyhow!(
+                    "some velocities of the sweep failed (see above)"
+                ))
             }
         }
         Command::Params => {
@@ -289,7 +281,7 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             if validate::validate_command(&cfg, &out, quick, rebaseline)? {
                 Ok(())
             } else {
-                Err(ChecksFailed("validation cases failed (see the report)".into()).into())
+                Err(anyhow::anyhow!("validation cases failed (see the report)"))
             }
         }
         Command::CriticalSpeed { config, json } => {
