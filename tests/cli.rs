@@ -244,7 +244,57 @@ fn receptance_positions_and_harmonics() {
         ],
         "--harmonics",
     );
-    refused(&["run", "--config", &f], "track.support");
+    refused(
+        &[
+            "run",
+            "--config",
+            &f,
+            "--velocity",
+            "60",
+            "--time-step",
+            "2e-4",
+        ],
+        "highest kept support-passing harmonic",
+    );
+}
+
+/// A run on a discretely supported track: the parametric force band and
+/// the track harmonics are reported (null on the continuous track).
+#[test]
+fn run_on_a_discrete_track_reports_the_parametric_force() {
+    let dir = tmp("run_discrete");
+    let f = write(
+        &dir,
+        "d.toml",
+        &run(&["params", "--preset", "slab-discrete"]).stdout,
+    );
+    let r = json(&run(&[
+        "run",
+        "--config",
+        &f,
+        "--velocity",
+        "60",
+        "--amplitude",
+        "1e-7",
+        "--json",
+    ]));
+    let q0 = r["q0_n"].as_f64().unwrap();
+    let (hi, lo) = (
+        r["q_parametric_max_n"].as_f64().unwrap(),
+        r["q_parametric_min_n"].as_f64().unwrap(),
+    );
+    assert!(hi > q0 && lo < q0, "{hi} {lo}");
+    assert!(r["track_harmonics"].as_u64().unwrap() >= 1);
+    assert!((r["support_passing_frequency_hz"].as_f64().unwrap() - 60.0 / 0.65).abs() < 1e-9);
+    let c = json(&run(&["run", "--json"]));
+    for k in [
+        "q_parametric_max_n",
+        "q_parametric_min_n",
+        "support_passing_frequency_hz",
+        "track_harmonics",
+    ] {
+        assert!(c[k].is_null(), "{k}");
+    }
 }
 
 #[test]

@@ -557,9 +557,14 @@ fn bad_input_names_the_parameter() {
         Err(Error::Parameter(_))
     ));
     assert!(tl.receptance(0.3, 0.3, 2.0 * PI * 700.0).norm().is_finite());
-    // the single moving receptance is refused, through the Track trait
+    // the single moving receptance is the harmonic p = 0, through the Track trait
     let dynt: &dyn Track = &t;
-    assert!(dynt.moving_receptance(10.0).is_err());
+    let w = 2.0 * PI * 300.0;
+    assert_eq!(
+        dynt.moving_receptance(10.0).unwrap().evaluate(w).unwrap(),
+        t.receptance_harmonics(w, 10.0, 0).unwrap()[0]
+    );
+    assert!(dynt.moving_receptance(2.0 * t.critical_speed()).is_err());
     assert!(dynt.periodic().is_some());
     let slab = SlabTrack::new(&SlabTrackParams {
         rail_mass_kg_per_m: 60.0,

@@ -268,6 +268,24 @@ pub fn steady_state(
     tol: f64,
     duration_name: &str,
 ) -> Result<SteadyState, Error> {
+    steady_state_fitted(rec, period, period, q0, tol, duration_name)
+}
+
+/// [`steady_state`] with cycles of `period` (s: the common period of the
+/// excitation and the support passing on a periodic track) and the
+/// fundamentals fitted at `1 / fit_period` (the corrugation frequency; its
+/// harmonics are the fitted ones), over whole cycles of `period`.
+///
+/// # Errors
+/// As [`steady_state`].
+pub fn steady_state_fitted(
+    rec: &Record,
+    period: f64,
+    fit_period: f64,
+    q0: f64,
+    tol: f64,
+    duration_name: &str,
+) -> Result<SteadyState, Error> {
     let n = rec.q.len();
     let dt = rec.dt;
     let duration = n.saturating_sub(1) as f64 * dt;
@@ -353,7 +371,7 @@ pub fn steady_state(
         .fold(f64::INFINITY, f64::min);
     let (fa, _) = range(total_cycles - steady_cycles.min(FIT_CYCLES));
     let t: Vec<f64> = (fa..b).map(|i| i as f64 * dt).collect();
-    let omega = 2.0 * std::f64::consts::PI / period;
+    let omega = 2.0 * std::f64::consts::PI / fit_period;
     let dq: Vec<f64> = rec.q[fa..b].iter().map(|q| q - q0).collect();
     let signals = [
         "contact force Q - Q0",
@@ -431,6 +449,21 @@ pub fn steady_state(
         wheel_fundamental: fw[0],
         rail_fundamental: fr[0],
     })
+}
+
+/// The phasor `A` of `y ~ Re{A e^{i omega t}}` (unit of `y`) from the
+/// samples `y[i]` at `t_i = (i0 + i) dt` (s), `omega` rad/s (not 0): the
+/// projection `(2 / N) sum_i y_i e^{-i omega t_i}`, exact when the samples
+/// span whole periods of every frequency present (the common period of a
+/// periodic-track run).
+pub fn phasor_at(y: &[f64], i0: usize, dt: f64, omega: f64) -> Complex64 {
+    let n = y.len() as f64;
+    let s: Complex64 = y
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| Complex64::from_polar(v, -omega * (i0 + i) as f64 * dt))
+        .sum();
+    2.0 * s / n
 }
 
 /// Statistics of a transient record (a non-periodic excitation): taken over

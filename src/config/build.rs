@@ -328,6 +328,8 @@ impl RunSettings {
             duration: cfg.solver.duration_s,
             engine: cfg.solver.engine,
             steady_state_tolerance: cfg.solver.steady_state_tolerance,
+            track_harmonics: cfg.solver.track_harmonics.map(|m| m as usize),
+            track_harmonics_tolerance: cfg.solver.track_harmonics_tolerance,
         }
     }
 }

@@ -451,6 +451,15 @@ section! {
         steady_state_tolerance: f64 = DEFAULT_STEADY_STATE_TOLERANCE => number("", 1e-12, 0.1,
             "steady state: largest change of the force extrema between any later cycle and the last, relative to the dynamic force amplitude",
             "1e-6"),
+        /// Receptance harmonics `M` on a discretely supported track (default: automatic).
+        track_harmonics: Option<f64> = None => number("", 1.0, 64.0,
+            "discretely supported track: support-passing harmonics p = -M..M of the moving-contact kernels (a whole number)",
+            "automatic: the smallest M whose left-out harmonics meet track_harmonics_tolerance")
+            .automatic(),
+        /// Accuracy of the harmonic truncation.
+        track_harmonics_tolerance: f64 = crate::green::periodic::DEFAULT_TRACK_HARMONICS_ACCURACY => number("", 1e-8, 0.5,
+            "discretely supported track: the left-out harmonics may sum to at most this fraction of |alpha_0| (at 0 Hz, f_pp and 2 f_pp)",
+            "1e-2"),
     }
 }
 
@@ -460,7 +469,16 @@ impl SolverParams {
     /// # Errors
     /// The first [`ParameterError`] found.
     pub fn validate(&self) -> Result<(), ParameterError> {
-        self.check_values(Self::SPEC.name)
+        self.check_values(Self::SPEC.name)?;
+        if let Some(m) = self.track_harmonics {
+            if m.fract() != 0.0 {
+                return Err(ParameterError::Inconsistent {
+                    parameter: "solver.track_harmonics".into(),
+                    reason: format!("{m} is not a whole number"),
+                });
+            }
+        }
+        Ok(())
     }
 }
 

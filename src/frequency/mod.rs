@@ -6,6 +6,8 @@
 //!
 //! with the corrugation frequency `Omega = 2 pi V / lambda`.
 
+pub mod sidebands;
+
 use num_complex::Complex64;
 use serde::Serialize;
 

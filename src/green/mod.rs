@@ -30,6 +30,8 @@
 //!   smooth power law there). The FFT period is doubled until the kernel has
 //!   decayed in its second half.
 
+pub mod periodic;
+
 use std::sync::Arc;
 
 use num_complex::Complex64;
@@ -38,6 +40,8 @@ use crate::convolution::real_fft_inverse_after;
 use crate::error::{Error, NumericalError};
 use crate::track::{ShortTimeStart, Track};
 use crate::wheelset::WheelsetModes;
+
+pub use periodic::{PeriodicDiagnostics, PeriodicGreen};
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 

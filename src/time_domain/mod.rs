@@ -27,6 +27,7 @@
 //!   `z_w = z_r + delta - delta_0 - r`), the analysis and the summary.
 
 pub mod march;
+pub mod periodic;
 pub mod run;
 pub mod settings;
 
@@ -79,4 +80,8 @@ pub mod names {
     pub const DURATION: &str = "duration";
     /// Steady-state tolerance.
     pub const STEADY_STATE_TOLERANCE: &str = "steady-state tolerance";
+    /// Receptance harmonics kept on a periodic track.
+    pub const TRACK_HARMONICS: &str = "track harmonics M";
+    /// Accuracy of the harmonic truncation.
+    pub const TRACK_HARMONICS_TOLERANCE: &str = "track harmonics tolerance";
 }

@@ -5,13 +5,15 @@
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 
+use num_complex::Complex64;
 use serde::Serialize;
 
-use super::march::{march, march_steps, KernelResponse, MarchContact, MarchStats};
+use super::march::{march, march_steps, ContactResponse, KernelResponse, MarchContact, MarchStats};
+use super::periodic::PeriodicResponse;
 use super::settings::ResolvedRun;
 use super::{Engine, RunSettings};
 use crate::analysis::{
-    steady_state, transient_stats, Record, SteadyMonitor, SteadyState, TransientStats,
+    steady_state_fitted, transient_stats, Record, SteadyMonitor, SteadyState, TransientStats,
 };
 use crate::contact::Contact;
 use crate::convolution::{
@@ -20,7 +22,10 @@ use crate::convolution::{
 };
 use crate::error::{Error, NumericalError};
 use crate::excitation::{Excitation, HarmonicCorrugation};
-use crate::green::{wheel_response, wheel_weights, GreenDiagnostics, GreenOptions, Kernels};
+use crate::frequency::sidebands::{compliance_coefficients, sideband_response, Sidebands};
+use crate::green::{
+    wheel_response, wheel_weights, GreenDiagnostics, GreenOptions, Kernels, PeriodicGreen,
+};
 use crate::system::System;
 use crate::track::Track;
 use crate::wheelset::WheelsetModes;
@@ -138,6 +143,27 @@ pub struct RunSummary {
     pub analysis_time_s: f64,
     /// Total, s.
     pub wall_time_s: f64,
+    /// Periodic track: the largest contact force of the parametric steady
+    /// state (the same case on a smooth rail, marched with the same plan), N;
+    /// `null` on a continuous track.
+    #[serde(default)]
+    pub q_parametric_max_n: Option<f64>,
+    /// Periodic track: the smallest contact force of the parametric steady
+    /// state, N; `null` on a continuous track.
+    #[serde(default)]
+    pub q_parametric_min_n: Option<f64>,
+    /// Periodic track: support-passing frequency `V / L`, Hz; `null` on a
+    /// continuous track.
+    #[serde(default)]
+    pub support_passing_frequency_hz: Option<f64>,
+    /// Periodic track: receptance harmonics `M` kept; `null` on a
+    /// continuous track.
+    #[serde(default)]
+    pub track_harmonics: Option<usize>,
+    /// Periodic track: the left-out harmonics relative to `|alpha_0|`;
+    /// `null` on a continuous track.
+    #[serde(default)]
+    pub track_harmonics_truncation: Option<f64>,
 }
 
 /// A finished run.
@@ -153,6 +179,25 @@ pub struct RunResult {
     pub stats: MarchStats,
     /// Track Green's function diagnostics.
     pub green: GreenDiagnostics,
+    /// Periodic track: the parametric steady state and the frequency
+    /// domain with sidebands about it; `None` on a continuous track.
+    pub parametric: Option<ParametricRun>,
+}
+
+/// The parametric part of a run on the periodic track.
+#[derive(Debug, Clone)]
+pub struct ParametricRun {
+    /// Steady state of the smooth-rail march (fundamental fitted at the
+    /// corrugation frequency, as the run's).
+    pub steady: SteadyState,
+    /// Its time history.
+    pub history: TimeHistory,
+    /// Samples of one common period of the steady window of the smooth-rail
+    /// march: its first index and length.
+    pub window: (usize, usize),
+    /// The frequency domain with sidebands at the corrugation frequency
+    /// about the parametric state, per unit roughness phasor.
+    pub sidebands: Sidebands,
 }
 
 /// The plan of the time-domain solution at one velocity and time step:
@@ -162,6 +207,9 @@ pub struct Solver<'s> {
     system: &'s System,
     run: ResolvedRun,
     rail: Arc<Vec<f64>>,
+    /// The kernels of every harmonic on a periodic track (`rail` is then
+    /// the real part of `g_0`'s weights).
+    periodic: Option<Arc<PeriodicGreen>>,
     rail_diagnostics: GreenDiagnostics,
     /// Step counts of the stages: a run stopped at its steady state marches
     /// with the smallest stage that holds it (kernels and plan sized to it).
@@ -176,7 +224,33 @@ struct Stage {
     capacity: usize,
     combined: Vec<f64>,
     plan: Option<FastConvolutionPlan>,
+    /// Periodic track: the real and imaginary parts of `w^p`, `p = 1..M`,
+    /// and their plans (fast engine).
+    harmonics: Vec<(Vec<f64>, Vec<f64>)>,
+    harmonic_plans: Vec<(FastConvolutionPlan, FastConvolutionPlan)>,
     build_time: f64,
+}
+
+/// A fast plan, its error mapped.
+fn fast_plan(kernel: &[f64], capacity: usize) -> Result<FastConvolutionPlan, Error> {
+    FastConvolutionPlan::new(kernel, capacity).map_err(|e| {
+        NumericalError::CheckFailed {
+            what: "fast convolution plan",
+            detail: e.to_string(),
+        }
+        .into()
+    })
+}
+
+/// A direct engine, its error mapped.
+fn direct(kernel: &[f64], capacity: usize) -> Result<DirectConvolution<'_>, Error> {
+    DirectConvolution::new(kernel, capacity).map_err(|e| {
+        NumericalError::CheckFailed {
+            what: "direct convolution",
+            detail: e.to_string(),
+        }
+        .into()
+    })
 }
 
 /// The first stage of a run stopped at its steady state holds this fraction
@@ -195,15 +269,38 @@ impl<'s> Solver<'s> {
     /// As [`crate::green::TrackGreen::new`].
     pub fn new(system: &'s System, run: ResolvedRun) -> Result<Self, Error> {
         let start = Instant::now();
-        let tg = crate::green::TrackGreen::new(
-            system.track(),
-            run.velocity,
-            run.dt,
-            run.steps,
-            &GreenOptions::default(),
-        )?;
-        let rail_diagnostics = tg.diagnostics();
-        let rail = Arc::new(tg.weights().to_vec());
+        let (rail, periodic, rail_diagnostics) = match run.track_harmonics {
+            Some(m) => {
+                let pg = PeriodicGreen::new(
+                    system.track(),
+                    run.velocity,
+                    run.dt,
+                    run.steps,
+                    m,
+                    &GreenOptions::default(),
+                )?;
+                let d = pg.diagnostics();
+                let diag = GreenDiagnostics {
+                    window_s: d.window_s,
+                    tail_ratio: d.tail_ratio,
+                    receptance_evaluations: d.harmonic_evaluations,
+                    gamma_per_s: system.track().short_time_start().decay_rate(),
+                    interpolation_error: d.interpolation_error,
+                };
+                let rail: Vec<f64> = pg.weights(0).iter().map(|w| w.re).collect();
+                (Arc::new(rail), Some(Arc::new(pg)), diag)
+            }
+            None => {
+                let tg = crate::green::TrackGreen::new(
+                    system.track(),
+                    run.velocity,
+                    run.dt,
+                    run.steps,
+                    &GreenOptions::default(),
+                )?;
+                (Arc::new(tg.weights().to_vec()), None, tg.diagnostics())
+            }
+        };
         let mut capacities = Vec::new();
         if let (Some(_), Some(f)) = (run.stop_after_cycles, run.repeat_hz) {
             let t0 = FIRST_STAGE_DECAY_FRACTION * super::settings::decay_time(system)
@@ -219,6 +316,7 @@ impl<'s> Solver<'s> {
             system,
             run,
             rail,
+            periodic,
             rail_diagnostics,
             capacities,
             stages: Mutex::new(Vec::new()),
@@ -264,20 +362,28 @@ impl<'s> Solver<'s> {
                 .map(|(a, b)| a + b)
                 .collect();
             let plan = match self.run.engine {
-                Engine::Fast => {
-                    Some(FastConvolutionPlan::new(&combined, capacity).map_err(|e| {
-                        NumericalError::CheckFailed {
-                            what: "fast convolution plan",
-                            detail: e.to_string(),
-                        }
-                    })?)
-                }
+                Engine::Fast => Some(fast_plan(&combined, capacity)?),
                 Engine::Direct => None,
             };
+            let mut harmonics = Vec::new();
+            let mut harmonic_plans = Vec::new();
+            if let Some(pg) = &self.periodic {
+                for p in 1..=pg.harmonics() as i64 {
+                    let w = &pg.weights(p)[..capacity];
+                    let re: Vec<f64> = w.iter().map(|z| z.re).collect();
+                    let im: Vec<f64> = w.iter().map(|z| z.im).collect();
+                    if self.run.engine == Engine::Fast {
+                        harmonic_plans.push((fast_plan(&re, capacity)?, fast_plan(&im, capacity)?));
+                    }
+                    harmonics.push((re, im));
+                }
+            }
             stages.push(Arc::new(Stage {
                 capacity,
                 combined,
                 plan,
+                harmonics,
+                harmonic_plans,
                 build_time: start.elapsed().as_secs_f64(),
             }));
         }
@@ -291,6 +397,9 @@ impl<'s> Solver<'s> {
         let n = r.steps;
         // sampled per stage (each sample depends on its index only)
         let mut roughness = vec![0.0; n];
+        // what the march sees: the roughness less the quasi-static periodic
+        // deflection's variation under Q0 (periodic track)
+        let mut drive = vec![0.0; n];
         let mut sampled = 0;
         let mut q = vec![0.0; n];
         let mut delta = vec![0.0; n];
@@ -304,6 +413,14 @@ impl<'s> Solver<'s> {
             let cap = stage.capacity;
             if cap > sampled {
                 excitation.sample(r.velocity, r.dt, &mut roughness[..cap]);
+                match &self.periodic {
+                    None => drive[..cap].copy_from_slice(&roughness[..cap]),
+                    Some(pg) => {
+                        for (i, (d, rr)) in drive.iter_mut().zip(&roughness).enumerate().take(cap) {
+                            *d = rr - pg.quasi_static_variation(mc.q_ref, i as f64 * r.dt);
+                        }
+                    }
+                }
                 sampled = cap;
             }
             let mut monitor = match (r.stop_after_cycles, r.repeat_hz) {
@@ -317,12 +434,11 @@ impl<'s> Solver<'s> {
                 _ => None,
             };
             let g = &stage.combined;
-            let drive = &roughness[..cap];
+            let drive = &drive[..cap];
             let (q_s, d_s) = (&mut q[..cap], &mut delta[..cap]);
-            let (stats, done, steady) = match (&stage.plan, r.engine) {
-                (Some(plan), Engine::Fast) => march_until_steady(
-                    FastConvolution::new(plan),
-                    g[0],
+            let (stats, done, steady) = match (&self.periodic, &stage.plan, r.engine) {
+                (None, Some(plan), Engine::Fast) => march_until_steady(
+                    KernelResponse::new(FastConvolution::new(plan), g[0]),
                     mc,
                     drive,
                     r.dt,
@@ -330,12 +446,8 @@ impl<'s> Solver<'s> {
                     d_s,
                     &mut monitor,
                 )?,
-                _ => march_until_steady(
-                    DirectConvolution::new(g, cap).map_err(|e| NumericalError::CheckFailed {
-                        what: "direct convolution",
-                        detail: e.to_string(),
-                    })?,
-                    g[0],
+                (None, _, _) => march_until_steady(
+                    KernelResponse::new(direct(g, cap)?, g[0]),
                     mc,
                     drive,
                     r.dt,
@@ -343,6 +455,38 @@ impl<'s> Solver<'s> {
                     d_s,
                     &mut monitor,
                 )?,
+                (Some(pg), Some(plan), Engine::Fast) => {
+                    let hs = stage
+                        .harmonic_plans
+                        .iter()
+                        .map(|(a, b)| (FastConvolution::new(a), FastConvolution::new(b)))
+                        .collect();
+                    march_until_steady(
+                        periodic_response(pg, FastConvolution::new(plan), g[0], hs, r.dt),
+                        mc,
+                        drive,
+                        r.dt,
+                        q_s,
+                        d_s,
+                        &mut monitor,
+                    )?
+                }
+                (Some(pg), _, _) => {
+                    let hs = stage
+                        .harmonics
+                        .iter()
+                        .map(|(a, b)| Ok((direct(a, cap)?, direct(b, cap)?)))
+                        .collect::<Result<Vec<_>, Error>>()?;
+                    march_until_steady(
+                        periodic_response(pg, direct(g, cap)?, g[0], hs, r.dt),
+                        mc,
+                        drive,
+                        r.dt,
+                        q_s,
+                        d_s,
+                        &mut monitor,
+                    )?
+                }
             };
             if steady || k + 1 == self.capacities.len() {
                 break (stats, done);
@@ -368,7 +512,10 @@ impl<'s> Solver<'s> {
         let z_rail: Vec<f64> = (0..n)
             .map(|i| z_wheel[i] - delta[i] + mc.delta_ref + roughness[i])
             .collect();
-        let consistency = rail_consistency(&self.rail[..n], &q, mc.q_ref, &z_rail);
+        let consistency = match &self.periodic {
+            None => rail_consistency(&self.rail[..n], &q, mc.q_ref, &z_rail),
+            Some(pg) => periodic_consistency(pg, &q, mc.q_ref, &z_rail),
+        };
         Ok(Marched {
             stage_time,
             history: TimeHistory {
@@ -427,17 +574,34 @@ impl<'s> Solver<'s> {
             z_rail: &h.z_rail,
         };
         let q0 = m.q0;
-        let ss = steady_state(
+        let fit_period = 1.0 / r.excitation_hz;
+        let ss = steady_state_fitted(
             &rec,
             1.0 / f_rep,
+            fit_period,
             q0,
             r.steady_state_tolerance,
             super::names::DURATION,
         )?;
-        let fd = crate::frequency::receptance_point(self.system, f_rep, r.velocity)?;
         let amplitude = line.phasor_m.norm();
         let r_phasor = line.phasor_m;
-        let fd_force = fd.force_per_roughness * r_phasor;
+        let (parametric, force_fundamental, fd_force) = match &self.periodic {
+            None => {
+                let fd = crate::frequency::receptance_point(self.system, f_rep, r.velocity)?;
+                (
+                    None,
+                    ss.force_fundamental,
+                    fd.force_per_roughness * r_phasor,
+                )
+            }
+            Some(pg) => {
+                let par = self.parametric_state(pg, excitation, &m, f_rep, fit_period)?;
+                // the corrugation response: this run less the smooth one
+                let f_td = ss.force_fundamental - par.steady.force_fundamental;
+                let fd = par.sidebands.at(0) * r_phasor;
+                (Some(par), f_td, fd)
+            }
+        };
         let analysis_time = m.analysis.elapsed().as_secs_f64();
         let n = h.q.len();
         let summary = RunSummary {
@@ -456,13 +620,13 @@ impl<'s> Solver<'s> {
             z_wheel_amplitude_m: ss.z_wheel_amplitude,
             z_rail_mean_m: ss.z_rail_mean,
             z_rail_amplitude_m: ss.z_rail_amplitude,
-            force_fundamental_amplitude_n: ss.force_fundamental.norm(),
-            force_fundamental_phase_deg: (ss.force_fundamental / r_phasor).arg().to_degrees(),
+            force_fundamental_amplitude_n: force_fundamental.norm(),
+            force_fundamental_phase_deg: (force_fundamental / r_phasor).arg().to_degrees(),
             wheel_rail_phase_deg: (ss.wheel_fundamental / ss.rail_fundamental)
                 .arg()
                 .to_degrees(),
             fd_force_amplitude_n: fd_force.norm(),
-            fd_gap_relative: (ss.force_fundamental - fd_force).norm() / fd_force.norm(),
+            fd_gap_relative: (force_fundamental - fd_force).norm() / fd_force.norm(),
             steady_state_start_s: ss.start_s,
             steady_cycles: ss.cycles,
             steady_state_residual_n: ss.residual_change_n,
@@ -480,6 +644,14 @@ impl<'s> Solver<'s> {
             march_time_s: m.march_time,
             analysis_time_s: analysis_time,
             wall_time_s: self.setup_time + m.started.elapsed().as_secs_f64(),
+            q_parametric_max_n: parametric.as_ref().map(|p| p.steady.q_max),
+            q_parametric_min_n: parametric.as_ref().map(|p| p.steady.q_min),
+            support_passing_frequency_hz: self
+                .periodic
+                .as_ref()
+                .map(|pg| pg.support_passing_rad_s() / (2.0 * std::f64::consts::PI)),
+            track_harmonics: r.track_harmonics,
+            track_harmonics_truncation: r.harmonics_truncation,
         };
         Ok(RunResult {
             summary,
@@ -487,6 +659,74 @@ impl<'s> Solver<'s> {
             history: m.history,
             stats: m.stats,
             green: self.rail_diagnostics,
+            parametric,
+        })
+    }
+
+    /// The parametric steady state of the run `marched` on the periodic
+    /// track `pg`: the same case on a smooth rail (reused when the
+    /// excitation is smooth), its steady state over cycles of `1 / f_rep`
+    /// with the fundamentals at `1 / fit_period`, and the sideband model at
+    /// the excitation's fundamental about it.
+    fn parametric_state(
+        &self,
+        pg: &PeriodicGreen,
+        excitation: &dyn Excitation,
+        marched: &Marched,
+        f_rep: f64,
+        fit_period: f64,
+    ) -> Result<ParametricRun, Error> {
+        let r = &self.run;
+        let smooth = excitation.lines().iter().all(|l| l.phasor_m.norm() == 0.0);
+        let own;
+        let history = if smooth {
+            &marched.history
+        } else {
+            own = self.march_excitation(&HarmonicCorrugation::new(0.0, r.wavelength)?)?;
+            &own.history
+        };
+        let rec = Record {
+            dt: r.dt,
+            q: &history.q,
+            delta: &history.delta,
+            z_wheel: &history.z_wheel,
+            z_rail: &history.z_rail,
+        };
+        let steady = steady_state_fitted(
+            &rec,
+            1.0 / f_rep,
+            fit_period,
+            marched.q0,
+            r.steady_state_tolerance,
+            super::names::DURATION,
+        )?;
+        // the last whole common period of the steady window
+        let len = ((1.0 / f_rep) / r.dt).round() as usize;
+        let n = history.q.len();
+        let a = n.saturating_sub(len + 1);
+        let pt =
+            self.system
+                .track()
+                .periodic()
+                .ok_or_else(|| crate::ParameterError::Inconsistent {
+                    parameter: "track".into(),
+                    reason: "periodic kernels on a continuous track".into(),
+                })?;
+        let c = compliance_coefficients(
+            &history.q[a..a + len],
+            a as f64 * r.dt,
+            r.dt,
+            pg.support_passing_rad_s(),
+            self.system.contact().hertz_constant(),
+            pg.harmonics(),
+        )?;
+        let omega = 2.0 * std::f64::consts::PI / fit_period;
+        let sidebands = sideband_response(self.system, pt, omega, r.velocity, &c)?;
+        Ok(ParametricRun {
+            steady,
+            history: history.clone(),
+            window: (a, len),
+            sidebands,
         })
     }
 
@@ -511,10 +751,8 @@ impl<'s> Solver<'s> {
 /// Marches all the steps of `drive`, or, with a monitor, cycle by cycle
 /// until the monitor reports the steady state; returns the statistics, the
 /// number of steps marched and whether the steady state was reached.
-#[allow(clippy::too_many_arguments)]
-fn march_until_steady<E: CausalConvolution>(
-    engine: E,
-    g0: f64,
+fn march_until_steady<R: ContactResponse>(
+    mut response: R,
     contact: MarchContact,
     drive: &[f64],
     dt: f64,
@@ -522,7 +760,6 @@ fn march_until_steady<E: CausalConvolution>(
     delta: &mut [f64],
     monitor: &mut Option<SteadyMonitor>,
 ) -> Result<(MarchStats, usize, bool), Error> {
-    let mut response = KernelResponse::new(engine, g0);
     let total = drive.len();
     let Some(m) = monitor else {
         let stats = march(&mut response, contact, drive, dt, q, delta)?;
@@ -573,6 +810,52 @@ fn rail_consistency(rail: &[f64], q: &[f64], q_ref: f64, z_rail: &[f64]) -> f64 
                 .zip(&q[..=k])
                 .map(|(g, qj)| g * (qj - q_ref))
                 .sum();
+            (z_rail[k] - direct).abs()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The periodic-track response of `pg` on the engines: `base` on the
+/// combined kernel (first weight `g00`), `harmonics` on the parts of `w^p`.
+fn periodic_response<E: CausalConvolution>(
+    pg: &PeriodicGreen,
+    base: E,
+    g00: f64,
+    harmonics: Vec<(E, E)>,
+    dt: f64,
+) -> PeriodicResponse<E> {
+    let g0 = (1..=pg.harmonics() as i64)
+        .map(|p| pg.weights(p)[0])
+        .collect();
+    PeriodicResponse::new(base, g00, harmonics, g0, pg.support_passing_rad_s() * dt)
+}
+
+/// [`rail_consistency`] on the periodic track: `z_r` from the march
+/// against the quasi-static variation plus the direct sums of every
+/// modulated harmonic.
+fn periodic_consistency(pg: &PeriodicGreen, q: &[f64], q_ref: f64, z_rail: &[f64]) -> f64 {
+    let n = q.len();
+    if n == 0 {
+        return 0.0;
+    }
+    let dt = pg.time_step();
+    let m = pg.harmonics() as i64;
+    (1..=CONSISTENCY_POINTS)
+        .map(|i| (i * (n - 1)) / CONSISTENCY_POINTS)
+        .map(|k| {
+            let t = k as f64 * dt;
+            let mut direct = pg.quasi_static_variation(q_ref, t);
+            for p in 0..=m {
+                let w = pg.weights(p);
+                let sum: Complex64 = w[..=k]
+                    .iter()
+                    .rev()
+                    .zip(&q[..=k])
+                    .map(|(g, qj)| g * (qj - q_ref))
+                    .sum();
+                let e = Complex64::from_polar(1.0, p as f64 * pg.support_passing_rad_s() * t);
+                direct += if p == 0 { sum.re } else { 2.0 * (e * sum).re };
+            }
             (z_rail[k] - direct).abs()
         })
         .fold(0.0, f64::max)

@@ -59,6 +59,14 @@ pub struct RunSettings {
     pub engine: Engine,
     /// Steady-state tolerance relative to the dynamic force amplitude.
     pub steady_state_tolerance: f64,
+    /// Receptance harmonics `M` kept on a periodic track (None: the
+    /// smallest that meets `track_harmonics_tolerance`); unused on a
+    /// continuous track.
+    pub track_harmonics: Option<usize>,
+    /// The accuracy the harmonics must reach: the left-out harmonics sum to
+    /// at most this fraction of `|alpha_0|` (see
+    /// [`crate::green::periodic::truncation_tails`]).
+    pub track_harmonics_tolerance: f64,
 }
 
 impl RunSettings {
@@ -115,11 +123,35 @@ impl RunSettings {
         let lambda = excitation.shortest_wavelength();
         let period = lambda / v;
         let f_exc = 1.0 / period;
-        let repeat = excitation.spatial_period().map(|p| p / v);
+        let periodic = system.track().periodic();
+        // on a periodic track the steady state repeats over the common
+        // period of the excitation and the support passing
+        let spatial = match (excitation.spatial_period(), periodic) {
+            (Some(p), Some(pt)) => Some(common_period(p, pt.spacing_m())?),
+            (p, _) => p,
+        };
+        let repeat = spatial.map(|p| p / v);
+        let harmonics = match periodic {
+            None => None,
+            Some(pt) => Some(resolve_harmonics(
+                pt,
+                v,
+                self.track_harmonics,
+                self.track_harmonics_tolerance,
+            )?),
+        };
         // the same for every wavelength at this velocity: computed once
         let f_res = system
             .memoized_contact_resonance(v, || crate::frequency::contact_resonance_hz(system, v))?;
         let dt_max = (period / MIN_STEPS_PER_CYCLE).min(1.0 / (MIN_STEPS_PER_RESONANCE * f_res));
+        // the highest support-passing harmonic kept, M V / L, needs as many
+        // steps per period as the corrugation
+        let dt_max = match (periodic, harmonics) {
+            (Some(pt), Some((m, _))) => {
+                dt_max.min(pt.spacing_m() / (m as f64 * v * MIN_STEPS_PER_CYCLE))
+            }
+            _ => dt_max,
+        };
         let dt = match self.time_step {
             Some(dt) => {
                 positive(names::TIME_STEP, dt, "s")?;
@@ -128,11 +160,19 @@ impl RunSettings {
                         parameter: names::TIME_STEP.into(),
                         time_step: dt,
                         max_time_step: dt_max,
-                        rule: format!(
-                            "at least {MIN_STEPS_PER_CYCLE} steps per corrugation cycle of {} s and {MIN_STEPS_PER_RESONANCE} per period of the {:.0} Hz contact resonance",
-                            fmt_value(period),
-                            f_res
-                        ),
+                        rule: match (periodic, harmonics) {
+                            (Some(pt), Some((m, _))) => format!(
+                                "at least {MIN_STEPS_PER_CYCLE} steps per corrugation cycle of {} s and per period of the highest kept support-passing harmonic M V / L = {} Hz (M = {m}), and {MIN_STEPS_PER_RESONANCE} per period of the {:.0} Hz contact resonance",
+                                fmt_value(period),
+                                fmt_value(m as f64 * v / pt.spacing_m()),
+                                f_res
+                            ),
+                            _ => format!(
+                                "at least {MIN_STEPS_PER_CYCLE} steps per corrugation cycle of {} s and {MIN_STEPS_PER_RESONANCE} per period of the {:.0} Hz contact resonance",
+                                fmt_value(period),
+                                f_res
+                            ),
+                        },
                     }
                     .into());
                 }
@@ -140,7 +180,8 @@ impl RunSettings {
             }
             None => {
                 let n = (DEFAULT_STEPS_PER_CYCLE as f64)
-                    .max((DEFAULT_STEPS_PER_RESONANCE * f_res * period).ceil());
+                    .max((DEFAULT_STEPS_PER_RESONANCE * f_res * period).ceil())
+                    .max((period / dt_max).ceil());
                 match repeat {
                     // a whole number of steps per repeat period, at least n per T
                     Some(p) if p != period => p / (n * p / period).ceil(),
@@ -213,7 +254,110 @@ impl RunSettings {
                 (None, Some(_)) => Some(STEADY_STOP_CYCLES),
                 _ => None,
             },
+            track_harmonics: harmonics.map(|h| h.0),
+            harmonics_truncation: harmonics.map(|h| h.1),
         })
+    }
+}
+
+/// Largest number of bays in the common period of a periodic excitation and
+/// the support passing (a longer common period makes the steady-state
+/// analysis impractically long: choose a wavelength commensurate with the
+/// spacing).
+pub const MAX_COMMON_BAYS: u64 = 64;
+
+/// Relative tolerance of the commensurability test of [`common_period`].
+const COMMENSURATE_TOLERANCE: f64 = 1e-9;
+
+/// The common period (m) of an excitation of spatial period `p` (m) and
+/// supports at spacing `l` (m): the smallest `b l` (`b <= MAX_COMMON_BAYS`
+/// bays) that is a whole number of periods to 1e-9 relative.
+///
+/// # Errors
+/// [`ParameterError::Inconsistent`] naming the wavelength if there is none.
+pub fn common_period(p: f64, l: f64) -> Result<f64, ParameterError> {
+    for b in 1..=MAX_COMMON_BAYS {
+        let len = b as f64 * l;
+        let cycles = (len / p).round();
+        if cycles >= 1.0 && (len - cycles * p).abs() <= COMMENSURATE_TOLERANCE * len {
+            return Ok(len);
+        }
+    }
+    Err(ParameterError::Inconsistent {
+        parameter: names::WAVELENGTH.into(),
+        reason: format!(
+            "the excitation period of {} m and the support spacing of {} m have no common period within {MAX_COMMON_BAYS} bays: the steady state on the periodic track repeats only over a common period; choose a wavelength with a whole number of periods in a few bays (e.g. L / n or 2 L / n)",
+            fmt_value(p),
+            fmt_value(l)
+        ),
+    })
+}
+
+/// The harmonic count of a run on the periodic track `pt` at `v` (m/s):
+/// the requested `m` (refused if its left-out tail exceeds `tol`) or the
+/// smallest meeting `tol`; with the tail it leaves.
+///
+/// # Errors
+/// [`ParameterError`] naming the harmonic count; errors of the probe.
+pub fn resolve_harmonics(
+    pt: &dyn crate::track::PeriodicTrack,
+    v: f64,
+    m: Option<usize>,
+    tol: f64,
+) -> Result<(usize, f64), Error> {
+    use crate::green::periodic::{truncation_tails, MAX_AUTO_HARMONICS, TRUNCATION_PROBE};
+    let tol = positive(names::TRACK_HARMONICS_TOLERANCE, tol, "")?;
+    let max = crate::track::discrete::harmonics::MAX_HARMONICS;
+    if let Some(m) = m {
+        if m == 0 || m > max {
+            return Err(ParameterError::OutOfRange {
+                parameter: names::TRACK_HARMONICS.into(),
+                value: m as f64,
+                unit: "",
+                min: 1.0,
+                max: max as f64,
+            }
+            .into());
+        }
+    }
+    let tails = truncation_tails(pt, v)?;
+    let tail_of = |m: usize| if m >= TRUNCATION_PROBE { 0.0 } else { tails[m] };
+    match m {
+        Some(m) => {
+            let t = tail_of(m);
+            if t > tol {
+                let enough = (m..=TRUNCATION_PROBE).find(|&k| tail_of(k) <= tol);
+                return Err(ParameterError::Inconsistent {
+                    parameter: names::TRACK_HARMONICS.into(),
+                    reason: format!(
+                        "M = {m} leaves out harmonics summing to {} of |alpha_0| at {} m/s, more than the stated accuracy {} ({}): {}",
+                        fmt_value(t),
+                        fmt_value(v),
+                        fmt_value(tol),
+                        names::TRACK_HARMONICS_TOLERANCE,
+                        match enough {
+                            Some(k) => format!("use M >= {k} or a looser accuracy"),
+                            None => format!("no M up to {TRUNCATION_PROBE} reaches it; loosen the accuracy"),
+                        }
+                    ),
+                }
+                .into());
+            }
+            Ok((m, t))
+        }
+        None => match (1..=MAX_AUTO_HARMONICS).find(|&k| tail_of(k) <= tol) {
+            Some(k) => Ok((k, tail_of(k))),
+            None => Err(ParameterError::Inconsistent {
+                parameter: names::TRACK_HARMONICS_TOLERANCE.into(),
+                reason: format!(
+                    "no M up to {MAX_AUTO_HARMONICS} meets the accuracy {} at {} m/s (M = {MAX_AUTO_HARMONICS} leaves {}): loosen it or set the harmonic count",
+                    fmt_value(tol),
+                    fmt_value(v),
+                    fmt_value(tail_of(MAX_AUTO_HARMONICS))
+                ),
+            }
+            .into()),
+        },
     }
 }
 
@@ -264,6 +408,10 @@ pub struct ResolvedRun {
     /// Stop this many whole cycles into the steady state (`None`: march all
     /// `steps`).
     pub stop_after_cycles: Option<usize>,
+    /// Receptance harmonics `M` on a periodic track (`None`: continuous).
+    pub track_harmonics: Option<usize>,
+    /// The left-out harmonics relative to `|alpha_0|` (`None`: continuous).
+    pub harmonics_truncation: Option<f64>,
 }
 
 impl ResolvedRun {

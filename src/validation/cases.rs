@@ -23,7 +23,11 @@ use crate::time_domain::{
 use crate::track::{min_phase_velocity, residues, Track, WinklerBeam};
 use crate::wheelset::Wheelset;
 
+mod periodic;
 mod track;
+
+pub(super) use periodic::compute as periodic_compute;
+pub use periodic::PeriodicCheck;
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
@@ -144,6 +148,19 @@ pub const EVALUATORS: &[Evaluator] = &[
     ev(
         "discrete_harmonics_v0_limit",
         track::discrete_harmonics_v0_limit,
+    ),
+    ev(
+        "periodic_fundamental_slab",
+        periodic::periodic_fundamental_slab,
+    ),
+    ev("periodic_sidebands_slab", periodic::periodic_sidebands_slab),
+    ev(
+        "periodic_fundamental_ballasted",
+        periodic::periodic_fundamental_ballasted,
+    ),
+    ev(
+        "periodic_sidebands_ballasted",
+        periodic::periodic_sidebands_ballasted,
     ),
     ev("wheelset_fe_vs_tmm", wheelset_fe_vs_tmm),
     ev("wheelset_mass", wheelset_mass),

@@ -21,7 +21,16 @@
 mod cases;
 pub mod closed_forms;
 
-pub use cases::{evaluator, Evaluator, Measured, EVALUATORS};
+pub use cases::{evaluator, Evaluator, Measured, PeriodicCheck, EVALUATORS};
+
+/// The periodic-track cross-validation of preset `which` (0: slab-discrete,
+/// 1: ballasted-discrete) at `v` (m/s), outside a registry run.
+///
+/// # Errors
+/// As the run.
+pub fn periodic_check_standalone(which: usize, v: f64) -> Result<PeriodicCheck, Error> {
+    cases::periodic_compute(which, v)
+}
 
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -347,7 +356,13 @@ pub struct Context {
     pub small: BTreeMap<(u64, u64), SweepPoint>,
     /// The run at the critical velocity with its history (Fig. 2).
     pub critical_run: Option<RunResult>,
+    /// Periodic-track cross-validation runs by (preset index, velocity in mm/s).
+    pub periodic: std::sync::Mutex<BTreeMap<(usize, u64), PeriodicCell>>,
 }
+
+/// A periodic-track check computed once (the cases of one run share it).
+pub type PeriodicCell =
+    std::sync::Arc<std::sync::OnceLock<Result<std::sync::Arc<cases::PeriodicCheck>, String>>>;
 
 fn key(amplitude: f64, v: f64) -> (u64, u64) {
     ((amplitude * 1e9).round() as u64, (v * 1e3).round() as u64)
@@ -368,6 +383,7 @@ impl Context {
             sweep_failures: Vec::new(),
             small: BTreeMap::new(),
             critical_run: None,
+            periodic: std::sync::Mutex::new(BTreeMap::new()),
         })
     }
 

@@ -45,7 +45,10 @@ use std::sync::Arc;
 
 use num_complex::Complex64;
 
-use super::{EulerBernoulliStart, MovingResponse, ShortTimeStart, Track};
+use super::{
+    EulerBernoulliKelvinVoigtStart, EulerBernoulliStart, MovingResponse, ShortTimeStart,
+    TimoshenkoStart, Track,
+};
 use crate::error::{positive, Error, ParameterError};
 use crate::track::rail::RailBeam;
 
@@ -666,6 +669,28 @@ impl PeriodicTrack for DiscreteTrack {
     }
 }
 
+/// `alpha_0(Omega, V)` of [`DiscreteTrack`] along frequency.
+struct MeanMovingResponse<'a> {
+    track: &'a DiscreteTrack,
+    v: f64,
+}
+
+impl MovingResponse for MeanMovingResponse<'_> {
+    fn velocity(&self) -> f64 {
+        self.v
+    }
+    fn evaluate(&mut self, omega: f64) -> Result<Complex64, Error> {
+        let h = harmonics::receptance_harmonics(
+            self.track,
+            omega,
+            self.v,
+            0,
+            &HarmonicsOptions::default(),
+        )?;
+        Ok(h[0])
+    }
+}
+
 impl Track for DiscreteTrack {
     fn critical_speed(&self) -> f64 {
         self.v_cr
@@ -688,28 +713,29 @@ impl Track for DiscreteTrack {
             .collect()
     }
 
-    /// Not available on the periodic track: the moving load sees all the
-    /// harmonics `alpha_p` (use [`Track::periodic`]); the time domain and the
-    /// linear force transfer on it are the next issue.
-    fn moving_receptance(&self, _v: f64) -> Result<Box<dyn MovingResponse + '_>, ParameterError> {
-        Err(ParameterError::Inconsistent {
-            parameter: "track.support".into(),
-            reason: "the discretely supported track has no single moving-load receptance: a \
-                     moving load sees the harmonics alpha_p (Track::periodic); the time domain \
-                     and the frequency-domain force on it are not available yet"
-                .into(),
-        })
+    /// The harmonic `p = 0` of the moving-load receptance, `alpha_0(Omega, V)`
+    /// (MODEL §11.3): the rail displacement at the load at the load's own
+    /// frequency, averaged over the bay. It is the whole answer only on a
+    /// continuous track; on this one the sidebands `alpha_p`, `p != 0`, come
+    /// from [`Track::periodic`] (the time domain and the frequency domain
+    /// with sidebands use them). Used for the contact resonance of the
+    /// time-step rule and as the frequency-domain model without sidebands.
+    fn moving_receptance(&self, v: f64) -> Result<Box<dyn MovingResponse + '_>, ParameterError> {
+        self.check_velocity(v)?;
+        Ok(Box::new(MeanMovingResponse { track: self, v }))
     }
 
-    /// The free rail's Euler-Bernoulli start (the supports act later than
-    /// the first instants); not used while [`Self::moving_receptance`] is
-    /// unavailable.
+    /// The free rail's start (the supports act later than the first
+    /// instants): Euler-Bernoulli, with Kelvin-Voigt damping, or Timoshenko,
+    /// as the rail (no distributed damping acts on it).
     fn short_time_start(&self) -> Arc<dyn ShortTimeStart> {
-        Arc::new(EulerBernoulliStart::new(
-            self.p.rail.bending_stiffness_n_m2,
-            self.p.rail.mass_kg_per_m,
-            0.0,
-        ))
+        let r = &self.p.rail;
+        let (m, ei, tau) = (r.mass_kg_per_m, r.bending_stiffness_n_m2, r.damping_time_s);
+        match r.shear {
+            Some(s) => Arc::new(TimoshenkoStart::new(m, s.shear_stiffness_n, 0.0, tau)),
+            None if tau > 0.0 => Arc::new(EulerBernoulliKelvinVoigtStart::new(ei, m, 0.0, tau)),
+            None => Arc::new(EulerBernoulliStart::new(ei, m, 0.0)),
+        }
     }
 
     /// The decay rate of the least attenuated Floquet wave

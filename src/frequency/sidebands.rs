@@ -1,0 +1,202 @@
+//! The frequency domain on the periodic track (docs/model.md §11.5): the
+//! response to a small corrugation, linearised about the parametric steady
+//! state, over the harmonics `Omega_m = Omega + m Omega_L`.
+//!
+//! With `Q_p(t)` the contact force on the smooth rail (period `L / V`) and
+//! `k_H(t) = (3/2) C_H^(2/3) Q_p(t)^(1/3)`, a corrugation
+//! `r = Re{r^ e^{i Omega t}}` gives `dQ = Re{sum_n D_n e^{i Omega_n t}}` with
+//!
+//! `sum_n [alpha_w(Omega_m) delta_mn + alpha_{m-n}(Omega_n, V) + c_{m-n}] D_n = r^ delta_m0`,
+//!
+//! `c_j` the Fourier coefficients of `1 / k_H(t)`; `|m|, |n| <= P`. On a
+//! continuous track only `D_0` remains and it is §6. The parametric state
+//! is taken from a smooth-rail march (the time domain's steady state);
+//! the same linear operator at `Omega = 0`, driven by the quasi-static
+//! deflection's variation, is the first-order harmonic balance of the
+//! parametric state itself ([`parametric_linear`]).
+
+use std::f64::consts::PI;
+
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+use crate::error::{Error, NumericalError, ParameterError};
+use crate::system::System;
+use crate::track::PeriodicTrack;
+
+/// The sideband response: `D_n` per unit roughness phasor, `n = -P..P`
+/// (index `n + P`), N/m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sidebands {
+    /// `Omega` of the corrugation, rad/s.
+    pub omega: f64,
+    /// Support-passing frequency `Omega_L = 2 pi V / L`, rad/s.
+    pub omega_l: f64,
+    /// `D_n / r^`, N/m, index `n + P`.
+    pub force_per_roughness: Vec<Complex64>,
+}
+
+impl Sidebands {
+    /// The number of sidebands `P` on each side.
+    pub fn sidebands(&self) -> usize {
+        self.force_per_roughness.len() / 2
+    }
+
+    /// `D_n / r^` (N/m) for `n` in `-P..=P`.
+    pub fn at(&self, n: i64) -> Complex64 {
+        self.force_per_roughness[(n + self.sidebands() as i64) as usize]
+    }
+}
+
+/// The Fourier coefficients `c_j`, `j = -2P..2P` (index `j + 2P`), of
+/// `1 / k_H(t)` (m/N) from the parametric force `q_p` (N) sampled at `dt`
+/// (s) over a whole number of periods `L / V` (the samples `t_i = t0 + i dt`,
+/// `t0` in s), with the Hertz constant `c_h` (N/m^1.5).
+///
+/// # Errors
+/// [`ParameterError::Inconsistent`] if the parametric force loses contact
+/// (the linearisation has no stiffness there).
+pub fn compliance_coefficients(
+    q_p: &[f64],
+    t0: f64,
+    dt: f64,
+    omega_l: f64,
+    c_h: f64,
+    p: usize,
+) -> Result<Vec<Complex64>, Error> {
+    if let Some(q) = q_p.iter().find(|q| !(**q > 0.0)) {
+        return Err(ParameterError::Inconsistent {
+            parameter: "parametric contact force".into(),
+            reason: format!(
+                "the smooth-rail contact force reaches {q} N: with loss of contact the linearised model with sidebands does not apply"
+            ),
+        }
+        .into());
+    }
+    let n = q_p.len() as f64;
+    let jmax = 2 * p as i64;
+    Ok((-jmax..=jmax)
+        .map(|j| {
+            let mut s = Complex64::new(0.0, 0.0);
+            for (i, &q) in q_p.iter().enumerate() {
+                let t = t0 + i as f64 * dt;
+                let k_h = 1.5 * c_h.powf(2.0 / 3.0) * q.cbrt();
+                s += Complex64::from_polar(1.0 / k_h, -(j as f64) * omega_l * t);
+            }
+            s / n
+        })
+        .collect())
+}
+
+/// `alpha_w` at any sign of the frequency (`alpha_w(-w) = conj(alpha_w(w))`).
+fn wheel(system: &System, w: f64) -> Complex64 {
+    if w < 0.0 {
+        system.wheel_receptance(-w).conj()
+    } else {
+        system.wheel_receptance(w)
+    }
+}
+
+/// Solves the sideband system at `omega` (rad/s) and `v` (m/s) with the
+/// compliance coefficients `c` of [`compliance_coefficients`] (`2P + 1`
+/// equations, `P = (c.len() - 1) / 4`).
+///
+/// # Errors
+/// Errors of the harmonics; [`NumericalError`] if the system is singular.
+pub fn sideband_response(
+    system: &System,
+    pt: &dyn PeriodicTrack,
+    omega: f64,
+    v: f64,
+    c: &[Complex64],
+) -> Result<Sidebands, Error> {
+    let p = (c.len() - 1) / 4;
+    let omega_l = 2.0 * PI * v / pt.spacing_m();
+    let a = operator(system, pt, omega, v, c, p)?;
+    let nn = 2 * p + 1;
+    let mut rhs = DVector::<Complex64>::zeros(nn);
+    rhs[p] = Complex64::new(1.0, 0.0);
+    let d = solve(a, rhs)?;
+    Ok(Sidebands {
+        omega,
+        omega_l,
+        force_per_roughness: d.iter().copied().collect(),
+    })
+}
+
+/// The matrix `alpha_w(Omega_m) delta_mn + alpha_{m-n}(Omega_n, V) + c_{m-n}`.
+fn operator(
+    system: &System,
+    pt: &dyn PeriodicTrack,
+    omega: f64,
+    v: f64,
+    c: &[Complex64],
+    p: usize,
+) -> Result<DMatrix<Complex64>, Error> {
+    let omega_l = 2.0 * PI * v / pt.spacing_m();
+    let nn = 2 * p + 1;
+    let pi = p as i64;
+    let mut a = DMatrix::<Complex64>::zeros(nn, nn);
+    for n in -pi..=pi {
+        let w_n = omega + n as f64 * omega_l;
+        let h = pt.receptance_harmonics(w_n, v, 2 * p)?;
+        for m in -pi..=pi {
+            let (i, j) = ((m + pi) as usize, (n + pi) as usize);
+            a[(i, j)] = h[(m - n + 2 * pi) as usize] + c[(m - n + 2 * pi) as usize];
+            if m == n {
+                a[(i, j)] += wheel(system, w_n);
+            }
+        }
+    }
+    Ok(a)
+}
+
+fn solve(a: DMatrix<Complex64>, rhs: DVector<Complex64>) -> Result<DVector<Complex64>, Error> {
+    a.lu().solve(&rhs).ok_or_else(|| {
+        NumericalError::CheckFailed {
+            what: "sideband system",
+            detail: "singular matrix".into(),
+        }
+        .into()
+    })
+}
+
+/// The first-order harmonic balance of the parametric state: with `k_H`
+/// constant at the static load `q0` (N), the force variation `D_m`
+/// (`m = -P..P`, index `m + P`, N; `D_0 = 0`: the wheelset is free) driven by
+/// the variation of the quasi-static deflection `q0 sum_{m != 0} alpha_m(0, V)
+/// e^{i m Omega_L t}` at `v` (m/s). Its error is second order in the
+/// parametric variation (the Hertz law's curvature).
+///
+/// # Errors
+/// As [`sideband_response`].
+pub fn parametric_linear(
+    system: &System,
+    pt: &dyn PeriodicTrack,
+    v: f64,
+    q0: f64,
+    p: usize,
+) -> Result<Vec<Complex64>, Error> {
+    let k_h = system.contact().linear_stiffness();
+    let mut c = vec![Complex64::new(0.0, 0.0); 4 * p + 1];
+    c[2 * p] = Complex64::new(1.0 / k_h, 0.0);
+    let qs = pt.receptance_harmonics(0.0, v, p)?;
+    // the equations m != 0 with D_0 = 0 (the rigid wheelset's mean)
+    let full = operator(system, pt, 0.0, v, &c, p)?;
+    let idx: Vec<usize> = (0..2 * p + 1).filter(|&i| i != p).collect();
+    let mut a = DMatrix::<Complex64>::zeros(idx.len(), idx.len());
+    let mut rhs = DVector::<Complex64>::zeros(idx.len());
+    for (r, &i) in idx.iter().enumerate() {
+        for (s, &j) in idx.iter().enumerate() {
+            a[(r, s)] = full[(i, j)];
+        }
+        // the roughness equivalent of the deflection variation: -q0 alpha_m(0)
+        rhs[r] = -qs[i] * q0;
+    }
+    let d = solve(a, rhs)?;
+    let mut out = vec![Complex64::new(0.0, 0.0); 2 * p + 1];
+    for (r, &i) in idx.iter().enumerate() {
+        out[i] = d[r];
+    }
+    Ok(out)
+}

@@ -1,0 +1,472 @@
+//! Moving-contact kernels of the periodic (discretely supported) track
+//! (docs/model.md §11.4).
+//!
+//! With `alpha_p(Omega, V)` the receptance harmonics of §11.3, the rail
+//! displacement at the contact under a force `Q(t)` is
+//!
+//! `z_r(t) = sum_p e^{i p Omega_L t} (g_p * Q)(t)`,
+//! `g_p(s) = (1/2pi) int alpha_p(Omega, V) e^{i Omega s} dOmega`,
+//!
+//! (`Omega_L = 2 pi V / L`, the load above support 0 at `t = 0`): the
+//! kernels `h_m(s) = e^{i m Omega_L s} g_m(s)` of §11.4 with the modulation
+//! taken outside the convolution, so every kernel is an ordinary causal
+//! convolution of the (unmodulated) force. `alpha_{-p}(-Omega) =
+//! conj(alpha_p(Omega))` gives `g_{-p} = conj(g_p)` and `g_0` real: the
+//! march needs `g_0` and the real and imaginary parts of `g_1 .. g_M`,
+//! `2 M + 1` real kernels.
+//!
+//! With the force piecewise linear between steps, the weights are exact as
+//! for the continuous track ([`super::TrackGreen`]):
+//! `w^p_m = (1/2pi) int alpha_p(W) dt sinc^2(W dt / 2) e^{i W m dt} dW`.
+//! The short-time start of `g_0` is the rail's own asymptote (the free
+//! rail: the supports act only after the first instants), integrated
+//! exactly in the time domain; the harmonics `p != 0` carry no singular
+//! start (the position dependence of the response builds up from zero) and
+//! are transformed whole. The spectra are sampled as in
+//! [`super::TrackGreen`]: exact on the uniform FFT grid up to
+//! `max(exact_up_to_hz, 2 f_pp)`, above it from a checked cubic interpolant
+//! in `ln W` on a geometric grid ([`PERIODIC_POINTS_PER_OCTAVE`]: the higher
+//! pinned-pinned resonances of the harmonics need a finer grid than the
+//! continuous track's power law), with the aliases `W + 2 pi q / dt` folded
+//! in; one evaluation at `W >= 0` gives every harmonic at `+W` and `-W`.
+//! The FFT period doubles until every kernel has decayed in its second
+//! half.
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use num_complex::Complex64;
+use rayon::prelude::*;
+use rustfft::FftPlanner;
+
+use super::{sinc2, GreenOptions};
+use crate::error::{Error, NumericalError};
+use crate::track::{PeriodicTrack, ShortTimeStart, Track};
+
+const TWO_PI: f64 = 2.0 * PI;
+
+/// Points per octave of the geometric grid above the exact band: the
+/// harmonics `p != 0` peak at the higher pinned-pinned resonances (about
+/// `p^2 f_pp`), whose half-power width with the Kelvin-Voigt rail damping is
+/// a few per cent of the frequency; 128 points per octave (0.54 %) keep the
+/// cubic's error at the check points below [`PERIODIC_INTERPOLATION_TOLERANCE`]
+/// of `|alpha_0|` on the Euler-Bernoulli rail; the grid is refined where
+/// that is not enough (the Timoshenko rail's harmonics decay more slowly).
+pub const PERIODIC_POINTS_PER_OCTAVE: usize = 128;
+
+/// The geometric grid is refined (points per octave doubled) until its
+/// interpolant meets [`PERIODIC_INTERPOLATION_TOLERANCE`], up to this many
+/// points per octave (0.07 %).
+pub const MAX_POINTS_PER_OCTAVE: usize = 1024;
+
+/// The cubic Lagrange interpolant of `y[.][p]` on the nodes
+/// `ln W_j = ln0 + j h` at `w` (rad/s).
+fn cubic_ln(y: &[Vec<Complex64>], ln0: f64, h: f64, w: f64, p: usize) -> Complex64 {
+    let x = (w.ln() - ln0) / h;
+    let i0 = ((x.floor() as isize) - 1).clamp(0, y.len() as isize - 4) as usize;
+    let t = x - i0 as f64;
+    let l0 = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0;
+    let l1 = t * (t - 2.0) * (t - 3.0) / 2.0;
+    let l2 = -t * (t - 1.0) * (t - 3.0) / 2.0;
+    let l3 = t * (t - 1.0) * (t - 2.0) / 6.0;
+    y[i0][p] * l0 + y[i0 + 1][p] * l1 + y[i0 + 2][p] * l2 + y[i0 + 3][p] * l3
+}
+
+/// The high-frequency interpolant of the harmonics must reproduce fresh
+/// evaluations between its nodes to this, relative to `|alpha_0|` there.
+/// The error budget of the periodic kernels: above `2 f_pp` the harmonics
+/// enter the march only through force components of a few per cent of
+/// `Q0`, so `1e-5` of `alpha_0` there is two orders below the 2e-3 at which
+/// the time domain is checked against the frequency domain (measured:
+/// 5e-6 at the `p = 2` pinned-pinned peak near 4.9 kHz on `slab-discrete`).
+pub const PERIODIC_INTERPOLATION_TOLERANCE: f64 = 1e-5;
+
+/// The kernels must have decayed to this fraction of the largest weight
+/// in the second half of the FFT period. The harmonics come from an
+/// adaptive quadrature whose error (about 1e-7 of `alpha_0`) varies from
+/// one frequency to the next and leaves a floor of 1e-9..5e-8 in the
+/// weights (measured on `slab-discrete`), so the continuous track's 1e-8
+/// cannot be reached reliably; 1e-6 truncates the ringing of the
+/// pinned-pinned mode where it has decayed by 120 dB.
+pub const PERIODIC_TAIL_TOLERANCE: f64 = 1e-6;
+
+/// The exact band covers at least this multiple of the pinned-pinned
+/// frequency (its resonance and the dip above it).
+const EXACT_PP_FACTOR: f64 = 2.0;
+
+/// Diagnostics of a periodic-track kernel computation.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PeriodicDiagnostics {
+    /// FFT period finally used, s.
+    pub window_s: f64,
+    /// Largest |w^p| in the second half of the period relative to max |w^0|.
+    pub tail_ratio: f64,
+    /// Frequencies at which the harmonics were evaluated.
+    pub harmonic_evaluations: usize,
+    /// Worst error of the high-frequency interpolant at its check points,
+    /// relative to `|alpha_0|` there.
+    pub interpolation_error: f64,
+}
+
+/// The moving-contact kernels of a periodic track for one velocity and time
+/// step: the weights of `g_p`, `p = -M..M`, and the quasi-static periodic
+/// state.
+#[derive(Debug, Clone)]
+pub struct PeriodicGreen {
+    dt: f64,
+    v: f64,
+    m: usize,
+    omega_l: f64,
+    /// `weights[p + M][k]`, m/N, `k < n`.
+    weights: Vec<Vec<Complex64>>,
+    /// `alpha_p(0, V)`, m/N, index `p + M`.
+    quasi_static: Vec<Complex64>,
+    diagnostics: PeriodicDiagnostics,
+}
+
+/// The harmonics at each frequency of `omegas` (rad/s, >= 0), in parallel.
+fn evaluate_all(
+    pt: &dyn PeriodicTrack,
+    omegas: &[f64],
+    v: f64,
+    m: usize,
+) -> Result<Vec<Vec<Complex64>>, Error> {
+    omegas
+        .par_iter()
+        .map(|&w| pt.receptance_harmonics(w, v, m))
+        .collect()
+}
+
+impl PeriodicGreen {
+    /// Computes the weights `w^p_0 .. w^p_{n-1}` of every kernel `g_p`,
+    /// `|p| <= m`, for the step `dt` (s) at the velocity `v` (m/s).
+    ///
+    /// # Errors
+    /// [`Error::Parameter`] for a track that is not periodic or a bad
+    /// velocity or harmonic count; [`Error::Numerical`] if an evaluation
+    /// fails, the high-frequency interpolant misses its check, or a kernel
+    /// does not decay within [`GreenOptions::max_fft_len`] steps.
+    pub fn new(
+        track: &dyn Track,
+        v: f64,
+        dt: f64,
+        n: usize,
+        m: usize,
+        opts: &GreenOptions,
+    ) -> Result<Self, Error> {
+        let pt = track
+            .periodic()
+            .ok_or_else(|| crate::ParameterError::Inconsistent {
+                parameter: "track".into(),
+                reason: "the periodic-track kernels need a discretely supported track".into(),
+            })?;
+        let nh = 2 * m + 1;
+        let l = pt.spacing_m();
+        let omega_l = TWO_PI * v / l;
+        let start: Arc<dyn ShortTimeStart> = track.short_time_start();
+        let quasi_static = pt.receptance_harmonics(0.0, v, m)?;
+        let nyquist = PI / dt;
+        let mut evals = 1usize;
+
+        // remainder b_p(W) = alpha_p(W) - delta_p0 alpha_A(W) at W >= 0
+        let remainder = |w: f64, a: &[Complex64]| -> Vec<Complex64> {
+            let mut b = a.to_vec();
+            b[m] -= start.receptance(w);
+            b
+        };
+
+        // geometric grid above the exact band
+        let f_pp = pt.pinned_pinned_frequency_hz();
+        let w_u = (TWO_PI * opts.exact_up_to_hz.max(EXACT_PP_FACTOR * f_pp)).min(nyquist);
+        let w_top = nyquist * (2 * opts.aliases + 1) as f64 * 1.01;
+        // nodes on the finest lattice ln W = ln w_u + key ln2 / MAX_POINTS_PER_OCTAVE,
+        // evaluated once and kept as the grid refines
+        let h_min = std::f64::consts::LN_2 / MAX_POINTS_PER_OCTAVE as f64;
+        let w_of = |key: i64| (w_u.ln() + key as f64 * h_min).exp();
+        let mut cache: std::collections::HashMap<i64, Vec<Complex64>> =
+            std::collections::HashMap::new();
+        let mut ppo = PERIODIC_POINTS_PER_OCTAVE;
+        let (geo_y, ln0, h_ln, npts, worst_interp) = loop {
+            let stride = (MAX_POINTS_PER_OCTAVE / ppo) as i64;
+            let h_ln = std::f64::consts::LN_2 / ppo as f64;
+            let ln0 = w_u.ln() - 2.0 * h_ln;
+            let npts = ((w_top.ln() + 2.0 * h_ln - ln0) / h_ln).ceil() as usize + 1;
+            let node_key = |j: usize| (j as i64 - 2) * stride;
+            // check points half way between nodes
+            let check_keys: Vec<i64> = (2..npts.saturating_sub(3))
+                .step_by((npts / 24).max(1))
+                .map(|j| node_key(j) + stride / 2)
+                .collect();
+            let mut wanted: Vec<i64> = (0..npts)
+                .map(node_key)
+                .chain(check_keys.iter().copied())
+                .collect();
+            wanted.retain(|k| !cache.contains_key(k));
+            wanted.sort_unstable();
+            wanted.dedup();
+            let ws: Vec<f64> = wanted.iter().map(|&k| w_of(k)).collect();
+            let vals = evaluate_all(pt, &ws, v, m)?;
+            evals += vals.len();
+            for (k, a) in wanted.into_iter().zip(vals) {
+                cache.insert(k, a);
+            }
+            let geo_y: Vec<Vec<Complex64>> = (0..npts)
+                .map(|j| {
+                    let key = node_key(j);
+                    let w = w_of(key);
+                    remainder(w, &cache[&key])
+                        .into_iter()
+                        .map(|b| start.scale_remainder(b, w))
+                        .collect()
+                })
+                .collect();
+            let mut worst: f64 = 0.0;
+            for &key in &check_keys {
+                let w = w_of(key);
+                let a = &cache[&key];
+                let b = remainder(w, a);
+                let scale = a[m].norm();
+                for (p, bp) in b.iter().enumerate() {
+                    let y = cubic_ln(&geo_y, ln0, h_ln, w, p);
+                    let err = (start.unscale_remainder(y, w) - bp).norm() / scale;
+                    worst = worst.max(err);
+                }
+            }
+            if worst <= PERIODIC_INTERPOLATION_TOLERANCE {
+                break (geo_y, ln0, h_ln, npts, worst);
+            }
+            if ppo >= MAX_POINTS_PER_OCTAVE || !worst.is_finite() {
+                return Err(NumericalError::CheckFailed {
+                    what: "periodic-track kernels (high-frequency interpolant)",
+                    detail: format!(
+                        "relative error {worst:e} > {PERIODIC_INTERPOLATION_TOLERANCE:e} of |alpha_0| with {ppo} points per octave"
+                    ),
+                }
+                .into());
+            }
+            ppo *= 2;
+        };
+        let _ = npts;
+        let interp = |w: f64, p: usize| -> Complex64 {
+            start.unscale_remainder(cubic_ln(&geo_y, ln0, h_ln, w, p), w)
+        };
+
+        let mut fft_len = ((opts.initial_window_s / dt).ceil() as usize)
+            .next_power_of_two()
+            .max(4096);
+        // exact remainders on the uniform grid k dw <= w_u, kept across doublings
+        let mut exact: Vec<Vec<Complex64>> = Vec::new();
+        let mut prev_len = 0usize;
+        let analytic = start.weights(dt, n);
+        loop {
+            let dw = TWO_PI / (fft_len as f64 * dt);
+            let half = fft_len / 2;
+            let k_u = ((w_u / dw).floor() as usize).min(half);
+            let refine = fft_len.checked_div(prev_len).unwrap_or(1);
+            let fresh_k: Vec<usize> = (0..=k_u)
+                .filter(|&k| !(refine > 1 && k % refine == 0 && k / refine < exact.len()))
+                .collect();
+            let fresh_w: Vec<f64> = fresh_k.iter().map(|&k| k as f64 * dw).collect();
+            let fresh_v = evaluate_all(pt, &fresh_w, v, m)?;
+            evals += fresh_v.len();
+            let mut grid = vec![Vec::new(); k_u + 1];
+            for k in 0..=k_u {
+                if refine > 1 && k % refine == 0 && k / refine < exact.len() {
+                    grid[k] = std::mem::take(&mut exact[k / refine]);
+                }
+            }
+            for ((&k, &w), a) in fresh_k.iter().zip(&fresh_w).zip(&fresh_v) {
+                grid[k] = remainder(w, a);
+            }
+            exact = grid;
+            prev_len = fft_len;
+            // b_p at any W (either sign) on this grid: exact or interpolated;
+            // b_p(-W) = conj(b_{-p}(W))
+            let b_at = |w: f64, p: usize| -> Complex64 {
+                let (aw, pp) = if w < 0.0 { (-w, nh - 1 - p) } else { (w, p) };
+                let k = (aw / dw).round() as usize;
+                let val = if k <= k_u && (aw - k as f64 * dw).abs() <= 1e-9 * dw {
+                    exact[k][pp]
+                } else {
+                    interp(aw, pp)
+                };
+                if w < 0.0 {
+                    val.conj()
+                } else {
+                    val
+                }
+            };
+            let period_w = TWO_PI / dt;
+            let mut planner = FftPlanner::<f64>::new();
+            let ifft = planner.plan_fft_inverse(fft_len);
+            let scale = 1.0 / fft_len as f64;
+            let mut kernels: Vec<Vec<Complex64>> = (0..nh)
+                .into_par_iter()
+                .map(|p| {
+                    let mut spec: Vec<Complex64> = (0..fft_len)
+                        .map(|j| {
+                            let jj = if j <= half {
+                                j as f64
+                            } else {
+                                j as f64 - fft_len as f64
+                            };
+                            let w0 = jj * dw;
+                            let mut s = Complex64::new(0.0, 0.0);
+                            for q in -(opts.aliases as i64)..=(opts.aliases as i64) {
+                                let w = w0 + q as f64 * period_w;
+                                s += b_at(w, p) * sinc2(0.5 * w * dt);
+                            }
+                            s
+                        })
+                        .collect();
+                    ifft.process(&mut spec);
+                    spec.iter_mut().for_each(|x| *x *= scale);
+                    spec
+                })
+                .collect();
+            let wmax = analytic
+                .iter()
+                .zip(&kernels[m])
+                .map(|(a, b)| (a + b.re).abs())
+                .fold(0.0, f64::max);
+            let tail = kernels
+                .iter()
+                .map(|k| k[half..].iter().map(|x| x.norm()).fold(0.0, f64::max))
+                .fold(0.0, f64::max);
+            let tail_ratio = if wmax > 0.0 { tail / wmax } else { 0.0 };
+            let enough =
+                tail_ratio <= PERIODIC_TAIL_TOLERANCE.max(opts.tail_tolerance) || half >= 2 * n;
+            if !enough && fft_len < opts.max_fft_len {
+                fft_len *= 2;
+                continue;
+            }
+            if !enough {
+                return Err(NumericalError::CheckFailed {
+                    what: "periodic-track kernels",
+                    detail: format!(
+                        "the kernels have not decayed within {} s (tail {tail_ratio:e} of the peak): the track damping is too light for this model",
+                        fft_len as f64 * dt
+                    ),
+                }
+                .into());
+            }
+            let used = n.min(half);
+            let mut weights = Vec::with_capacity(nh);
+            for (p, k) in kernels.iter_mut().enumerate() {
+                let mut w: Vec<Complex64> = vec![Complex64::new(0.0, 0.0); n];
+                w[..used].copy_from_slice(&k[..used]);
+                if p == m {
+                    for (wi, a) in w.iter_mut().zip(&analytic) {
+                        // g_0 is real: its imaginary part is rounding
+                        *wi = Complex64::new(wi.re + a, 0.0);
+                    }
+                }
+                weights.push(w);
+            }
+            return Ok(PeriodicGreen {
+                dt,
+                v,
+                m,
+                omega_l,
+                weights,
+                quasi_static,
+                diagnostics: PeriodicDiagnostics {
+                    window_s: fft_len as f64 * dt,
+                    tail_ratio,
+                    harmonic_evaluations: evals,
+                    interpolation_error: worst_interp,
+                },
+            });
+        }
+    }
+
+    /// Time step, s.
+    pub fn time_step(&self) -> f64 {
+        self.dt
+    }
+
+    /// Velocity, m/s.
+    pub fn velocity(&self) -> f64 {
+        self.v
+    }
+
+    /// The harmonic count `M`.
+    pub fn harmonics(&self) -> usize {
+        self.m
+    }
+
+    /// Support-passing angular frequency `Omega_L = 2 pi V / L`, rad/s.
+    pub fn support_passing_rad_s(&self) -> f64 {
+        self.omega_l
+    }
+
+    /// The weights of `g_p` (`p` in `-M..=M`), m/N.
+    pub fn weights(&self, p: i64) -> &[Complex64] {
+        &self.weights[(p + self.m as i64) as usize]
+    }
+
+    /// `alpha_p(0, V)`, m/N, index `p + M`: the quasi-static periodic
+    /// deflection under a constant unit load is `sum_p alpha_p(0, V) e^{i p Omega_L t}`.
+    pub fn quasi_static(&self) -> &[Complex64] {
+        &self.quasi_static
+    }
+
+    /// The quasi-static rail deflection under the constant load `q0` (N) at
+    /// `t` (s), without its mean `q0 alpha_0(0, V)`, m.
+    pub fn quasi_static_variation(&self, q0: f64, t: f64) -> f64 {
+        let m = self.m as i64;
+        let mut s = 0.0;
+        for p in 1..=m {
+            let e = Complex64::from_polar(1.0, p as f64 * self.omega_l * t);
+            s += 2.0 * (self.quasi_static[(m + p) as usize] * e).re;
+        }
+        q0 * s
+    }
+
+    /// Diagnostics of the computation.
+    pub fn diagnostics(&self) -> PeriodicDiagnostics {
+        self.diagnostics
+    }
+}
+
+/// The default accuracy of the harmonic truncation: the harmonics beyond
+/// `M` must sum to at most this fraction of `|alpha_0|` at the probe
+/// frequencies of [`truncation_tails`] (the rail displacement at the
+/// contact that the truncation leaves out, relative to the whole). With
+/// it `slab-discrete` keeps `M = 2` (its Euler-Bernoulli harmonics fall
+/// like `p^-4`; `Q_max` at 84 m/s, 30 um / 80 mm moves by 4e-5 relative
+/// from `M = 2` to 16, by 8e-6 from 8 to 16) and `ballasted-discrete`
+/// `M = 16` (the Timoshenko rail's fall like `p^-2`: the shear compliance
+/// between load and support varies like `|x|` across a support).
+pub const DEFAULT_TRACK_HARMONICS_ACCURACY: f64 = 1e-2;
+
+/// Largest `M` the automatic choice takes.
+pub const MAX_AUTO_HARMONICS: usize = 32;
+
+/// Harmonics evaluated by the probe of [`truncation_tails`] (the tail
+/// beyond it is not counted: it is below the probe's last terms).
+pub const TRUNCATION_PROBE: usize = 48;
+
+/// `tails[M]`, `M = 0..=TRUNCATION_PROBE`: the largest over the probe
+/// frequencies (0, the pinned-pinned frequency and twice it) of
+/// `sum_{M < |p| <= TRUNCATION_PROBE} |alpha_p(Omega, V)| / |alpha_0(Omega, V)|`.
+///
+/// # Errors
+/// As [`PeriodicTrack::receptance_harmonics`].
+pub fn truncation_tails(pt: &dyn PeriodicTrack, v: f64) -> Result<Vec<f64>, Error> {
+    let f_pp = pt.pinned_pinned_frequency_hz();
+    let probes = [0.0, TWO_PI * f_pp, 2.0 * TWO_PI * f_pp];
+    let all = evaluate_all(pt, &probes, v, TRUNCATION_PROBE)?;
+    let mut tails = vec![0.0f64; TRUNCATION_PROBE + 1];
+    for a in &all {
+        let a0 = a[TRUNCATION_PROBE].norm();
+        let mut tail = 0.0;
+        for mm in (0..=TRUNCATION_PROBE).rev() {
+            tails[mm] = tails[mm].max(tail / a0);
+            if mm > 0 {
+                tail += a[TRUNCATION_PROBE + mm].norm() + a[TRUNCATION_PROBE - mm].norm();
+            }
+        }
+    }
+    Ok(tails)
+}

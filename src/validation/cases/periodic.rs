@@ -1,0 +1,156 @@
+//! The evaluators of the time domain on the periodic track
+//! (docs/model.md §11.4, §11.5): the corrugation response of the
+//! non-linear march at a small amplitude (the run at `a` less the smooth
+//! run, same settings) against the frequency domain with sidebands about
+//! the parametric state, fundamental and the first two sidebands, on the
+//! discrete presets.
+
+use std::sync::Arc;
+
+use num_complex::Complex64;
+
+use super::super::{CaseSpec, Context, SMALL_AMPLITUDE_M};
+use super::{arg, m_detail, Measured, TWO_PI};
+use crate::analysis::phasor_at;
+use crate::config::Config;
+use crate::error::Error;
+use crate::system::System;
+use crate::time_domain::{RunSettings, Solver};
+
+/// The discrete presets of the cross-validation.
+pub(crate) const PRESETS: [&str; 2] = ["slab-discrete", "ballasted-discrete"];
+
+/// One small-amplitude run on a discrete preset, reduced to what the cases
+/// compare: `D_p` (N) of the time domain and of the frequency domain,
+/// `p = -2..2` (index `p + 2`).
+#[derive(Debug, Clone)]
+pub struct PeriodicCheck {
+    /// Time-domain corrugation response phasors, N.
+    pub td: [Complex64; 5],
+    /// Frequency-domain phasors with sidebands, N.
+    pub fd: [Complex64; 5],
+    /// Parametric force extrema of the smooth-rail march, N.
+    pub parametric: (f64, f64),
+    /// Harmonics kept.
+    pub harmonics: usize,
+}
+
+/// Runs (or takes from the context's cache) the check on preset `which`
+/// (index into [`PRESETS`]) at `v` (m/s).
+pub(crate) fn periodic_check(
+    ctx: &Context,
+    which: usize,
+    v: f64,
+) -> Result<Arc<PeriodicCheck>, Error> {
+    let key = (which, (v * 1e3).round() as u64);
+    let cell = ctx
+        .periodic
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .entry(key)
+        .or_default()
+        .clone();
+    cell.get_or_init(|| compute(which, v).map(Arc::new).map_err(|e| e.to_string()))
+        .clone()
+        .map_err(Error::Config)
+}
+
+pub(crate) fn compute(which: usize, v: f64) -> Result<PeriodicCheck, Error> {
+    let cfg = Config::preset(PRESETS[which])?;
+    let system = System::from_config(&cfg)?;
+    let mut settings = RunSettings::from_config(&cfg);
+    settings.velocity = v;
+    settings.amplitude = SMALL_AMPLITUDE_M;
+    let resolved = settings.resolve(&system)?;
+    let solver = Solver::new(&system, resolved)?;
+    let run = solver.run(SMALL_AMPLITUDE_M)?;
+    let par = run.parametric.as_ref().ok_or_else(|| {
+        Error::Config("a run on a discrete preset without its parametric state".into())
+    })?;
+    let dt = resolved.dt;
+    let omega = TWO_PI * resolved.excitation_hz;
+    let omega_l = par.sidebands.omega_l;
+    let (a0, len) = par.window;
+    // the same window length (one common period) at the end of the run
+    let n = run.history.q.len();
+    let a1 = n.saturating_sub(len + 1);
+    let r_phasor = Complex64::new(0.0, -SMALL_AMPLITUDE_M); // a sin(w t)
+    let mut td = [Complex64::new(0.0, 0.0); 5];
+    let mut fd = [Complex64::new(0.0, 0.0); 5];
+    for p in -2i64..=2 {
+        let w = omega + p as f64 * omega_l;
+        let i = (p + 2) as usize;
+        td[i] = phasor_at(&run.history.q[a1..a1 + len], a1, dt, w)
+            - phasor_at(&par.history.q[a0..a0 + len], a0, dt, w);
+        fd[i] = par.sidebands.at(p) * r_phasor;
+    }
+    Ok(PeriodicCheck {
+        td,
+        fd,
+        parametric: (par.steady.q_max, par.steady.q_min),
+        harmonics: resolved.track_harmonics.unwrap_or(0),
+    })
+}
+
+/// `|D_0^TD - D_0^FD| / |D_0^FD|` on preset `which`.
+fn fundamental(ctx: &Context, spec: &CaseSpec, which: usize) -> Result<Measured, Error> {
+    let v = arg(spec, "velocity")?;
+    let c = periodic_check(ctx, which, v)?;
+    let e = (c.td[2] - c.fd[2]).norm() / c.fd[2].norm();
+    m_detail(
+        e,
+        format!(
+            "|D_0| TD {:.6e} N, FD {:.6e} N; M = {}",
+            c.td[2].norm(),
+            c.fd[2].norm(),
+            c.harmonics
+        ),
+    )
+}
+
+/// `max_{p = +-1, +-2} |D_p^TD - D_p^FD| / |D_0^FD|` on preset `which`.
+fn sidebands(ctx: &Context, spec: &CaseSpec, which: usize) -> Result<Measured, Error> {
+    let v = arg(spec, "velocity")?;
+    let c = periodic_check(ctx, which, v)?;
+    let d0 = c.fd[2].norm();
+    let e = [0usize, 1, 3, 4]
+        .iter()
+        .map(|&i| (c.td[i] - c.fd[i]).norm() / d0)
+        .fold(0.0, f64::max);
+    m_detail(
+        e,
+        format!(
+            "|D_-2..2| / |D_0| FD: {}; TD: {}",
+            c.fd.iter()
+                .map(|d| format!("{:.3e}", d.norm() / d0))
+                .collect::<Vec<_>>()
+                .join(" "),
+            c.td.iter()
+                .map(|d| format!("{:.3e}", d.norm() / d0))
+                .collect::<Vec<_>>()
+                .join(" ")
+        ),
+    )
+}
+
+pub(super) fn periodic_fundamental_slab(ctx: &Context, spec: &CaseSpec) -> Result<Measured, Error> {
+    fundamental(ctx, spec, 0)
+}
+
+pub(super) fn periodic_sidebands_slab(ctx: &Context, spec: &CaseSpec) -> Result<Measured, Error> {
+    sidebands(ctx, spec, 0)
+}
+
+pub(super) fn periodic_fundamental_ballasted(
+    ctx: &Context,
+    spec: &CaseSpec,
+) -> Result<Measured, Error> {
+    fundamental(ctx, spec, 1)
+}
+
+pub(super) fn periodic_sidebands_ballasted(
+    ctx: &Context,
+    spec: &CaseSpec,
+) -> Result<Measured, Error> {
+    sidebands(ctx, spec, 1)
+}
