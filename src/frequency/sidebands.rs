@@ -200,3 +200,130 @@ pub fn parametric_linear(
     }
     Ok(out)
 }
+
+/// Newton iterations allowed to the harmonic balance.
+const BALANCE_ITERATIONS: usize = 50;
+/// The harmonic balance stops once the Newton step is below this fraction
+/// of the static load (quadratic convergence: the error after it is far
+/// smaller).
+const BALANCE_STEP_TOL: f64 = 1e-12;
+
+/// The parametric steady state by harmonic balance (docs/model.md §11.4,
+/// the method the time domain is checked against): the smooth-rail contact
+/// force `Q(t) = Q0 + sum_{0 < |n| <= P} D_n e^{i n Omega_L t}` at `v` (m/s)
+/// with the rail displacement at the contact
+/// `z_r = sum_m [q0 alpha_m(0, V) + sum_n alpha_{m-n}(n Omega_L, V) D_n] e^{i m Omega_L t}`
+/// (`|m - n| <= M`, the harmonics the march keeps), the wheel's
+/// `-alpha_w(n Omega_L) D_n`, and the Hertz law enforced on `8 (2P + 1)`
+/// points per bay, solved by Newton's method (the Jacobian is the sideband
+/// operator at `Omega = 0` with the current `1 / k_H(t)`; the first step is
+/// the linear balance [`parametric_linear`]). Returns `D_n`, `n = -P..P`
+/// (index `n + P`, `D_0 = 0`: the free wheelset carries the mean), N.
+///
+/// # Errors
+/// [`ParameterError::Inconsistent`] on loss of contact; errors of the
+/// harmonics; [`NumericalError::NoConvergence`] if Newton does not converge.
+pub fn parametric_harmonic_balance(
+    system: &System,
+    pt: &dyn PeriodicTrack,
+    v: f64,
+    q0: f64,
+    p: usize,
+    m: usize,
+) -> Result<Vec<Complex64>, Error> {
+    let omega_l = 2.0 * PI * v / pt.spacing_m();
+    let c_h = system.contact().hertz_constant();
+    let pi = p as i64;
+    let mi = m as i64;
+    // the data are made exactly conjugate-symmetric (alpha_{-p}(-W) =
+    // conj(alpha_p(W))), so the real force stays real through Newton
+    let mut qs = pt.receptance_harmonics(0.0, v, p)?;
+    for k in 1..=p {
+        qs[p - k] = qs[p + k].conj();
+    }
+    let positive: Vec<Vec<Complex64>> = (1..=pi)
+        .map(|n| pt.receptance_harmonics(n as f64 * omega_l, v, m))
+        .collect::<Result<_, _>>()?;
+    // alpha_d(n Omega_L), |d| <= M
+    let alpha = |d: i64, n: i64| -> Complex64 {
+        if n > 0 {
+            positive[(n - 1) as usize][(d + mi) as usize]
+        } else {
+            positive[(-n - 1) as usize][(-d + mi) as usize].conj()
+        }
+    };
+    // T_mn for m, n != 0
+    let idx: Vec<i64> = (-pi..=pi).filter(|&n| n != 0).collect();
+    let nn = idx.len();
+    let mut t = DMatrix::<Complex64>::zeros(nn, nn);
+    for (j, &n) in idx.iter().enumerate() {
+        let w_n = n as f64 * omega_l;
+        for (i, &mm) in idx.iter().enumerate() {
+            let d = mm - n;
+            if d.abs() <= mi {
+                t[(i, j)] = alpha(d, n);
+            }
+            if mm == n {
+                t[(i, j)] += wheel(system, w_n);
+            }
+        }
+    }
+    let drive: Vec<Complex64> = idx.iter().map(|&mm| qs[(mm + pi) as usize] * q0).collect();
+    let nt = 8 * (2 * p + 1);
+    let mut d = DVector::<Complex64>::zeros(nn);
+    let coeff = |y: &[f64], k: i64| -> Complex64 {
+        y.iter()
+            .enumerate()
+            .map(|(i, &yi)| {
+                Complex64::from_polar(yi, -(k as f64) * 2.0 * PI * i as f64 / nt as f64)
+            })
+            .sum::<Complex64>()
+            / nt as f64
+    };
+    for _ in 0..BALANCE_ITERATIONS {
+        let q: Vec<f64> = (0..nt)
+            .map(|i| {
+                let th = 2.0 * PI * i as f64 / nt as f64;
+                q0 + idx
+                    .iter()
+                    .zip(d.iter())
+                    .map(|(&n, dn)| (dn * Complex64::from_polar(1.0, n as f64 * th)).re)
+                    .sum::<f64>()
+            })
+            .collect();
+        if let Some(x) = q.iter().find(|x| !(**x > 0.0)) {
+            return Err(ParameterError::Inconsistent {
+                parameter: "parametric contact force".into(),
+                reason: format!("the harmonic balance reaches {x} N: loss of contact"),
+            }
+            .into());
+        }
+        let delta_h: Vec<f64> = q.iter().map(|x| (x / c_h).powf(2.0 / 3.0)).collect();
+        let flex: Vec<f64> = q
+            .iter()
+            .map(|x| 2.0 / 3.0 * c_h.powf(-2.0 / 3.0) * x.cbrt().recip())
+            .collect();
+        let mut jac = t.clone();
+        let mut res = DVector::<Complex64>::zeros(nn);
+        for (i, &mm) in idx.iter().enumerate() {
+            res[i] = coeff(&delta_h, mm) + drive[i] + (t.row(i) * &d)[0];
+            for (j, &n) in idx.iter().enumerate() {
+                jac[(i, j)] += coeff(&flex, mm - n);
+            }
+        }
+        let step = solve(jac, -res)?;
+        d += &step;
+        if step.iter().map(|s| s.norm()).fold(0.0, f64::max) <= BALANCE_STEP_TOL * q0 {
+            let mut out = vec![Complex64::new(0.0, 0.0); 2 * p + 1];
+            for (&n, dn) in idx.iter().zip(d.iter()) {
+                out[(n + pi) as usize] = *dn;
+            }
+            return Ok(out);
+        }
+    }
+    Err(NumericalError::NoConvergence {
+        what: "harmonic balance of the parametric state",
+        detail: format!("{BALANCE_ITERATIONS} Newton iterations at {v} m/s"),
+    }
+    .into())
+}

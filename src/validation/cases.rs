@@ -162,6 +162,11 @@ pub const EVALUATORS: &[Evaluator] = &[
         "periodic_sidebands_ballasted",
         periodic::periodic_sidebands_ballasted,
     ),
+    ev("periodic_balance_slab", periodic::periodic_balance_slab),
+    ev(
+        "periodic_balance_ballasted",
+        periodic::periodic_balance_ballasted,
+    ),
     ev("wheelset_fe_vs_tmm", wheelset_fe_vs_tmm),
     ev("wheelset_mass", wheelset_mass),
     ev("hertz_constant", hertz_constant_elliptic),

@@ -14,6 +14,7 @@ use super::{arg, m_detail, Measured, TWO_PI};
 use crate::analysis::phasor_at;
 use crate::config::Config;
 use crate::error::Error;
+use crate::frequency::sidebands::parametric_harmonic_balance;
 use crate::system::System;
 use crate::time_domain::{RunSettings, Solver};
 
@@ -33,7 +34,19 @@ pub struct PeriodicCheck {
     pub parametric: (f64, f64),
     /// Harmonics kept.
     pub harmonics: usize,
+    /// Phasors of the parametric force `Q - Q0` at `Omega_L` and
+    /// `2 Omega_L`: the smooth-rail march, N.
+    pub parametric_td: [Complex64; 2],
+    /// The same by harmonic balance (`2 D_1`, `2 D_2`), N.
+    pub parametric_hb: [Complex64; 2],
 }
+
+/// Force harmonics of the harmonic balance per rail harmonic kept (the
+/// balance keeps the force harmonics up to this multiple of `M`, at least
+/// [`BALANCE_MIN_HARMONICS`]: the march's force has them all).
+const BALANCE_PER_HARMONIC: usize = 3;
+/// Fewest force harmonics of the harmonic balance.
+const BALANCE_MIN_HARMONICS: usize = 8;
 
 /// Runs (or takes from the context's cache) the check on preset `which`
 /// (index into [`PRESETS`]) at `v` (m/s).
@@ -84,11 +97,35 @@ pub(crate) fn compute(which: usize, v: f64) -> Result<PeriodicCheck, Error> {
             - phasor_at(&par.history.q[a0..a0 + len], a0, dt, w);
         fd[i] = par.sidebands.at(p) * r_phasor;
     }
+    let m = resolved.track_harmonics.unwrap_or(0);
+    let pt = system
+        .track()
+        .periodic()
+        .ok_or_else(|| Error::Config("a discrete preset without a periodic track".into()))?;
+    let q0 = system.contact().static_load();
+    let hb = parametric_harmonic_balance(
+        &system,
+        pt,
+        v,
+        q0,
+        (BALANCE_PER_HARMONIC * m).max(BALANCE_MIN_HARMONICS),
+        m,
+    )?;
+    let pb = (hb.len() / 2) as i64;
+    let dq: Vec<f64> = par.history.q[a0..a0 + len].iter().map(|q| q - q0).collect();
+    let mut parametric_td = [Complex64::new(0.0, 0.0); 2];
+    let mut parametric_hb = [Complex64::new(0.0, 0.0); 2];
+    for k in 1..=2i64 {
+        parametric_td[(k - 1) as usize] = phasor_at(&dq, a0, dt, k as f64 * omega_l);
+        parametric_hb[(k - 1) as usize] = 2.0 * hb[(pb + k) as usize];
+    }
     Ok(PeriodicCheck {
         td,
         fd,
         parametric: (par.steady.q_max, par.steady.q_min),
-        harmonics: resolved.track_harmonics.unwrap_or(0),
+        harmonics: m,
+        parametric_td,
+        parametric_hb,
     })
 }
 
@@ -153,4 +190,38 @@ pub(super) fn periodic_sidebands_ballasted(
     spec: &CaseSpec,
 ) -> Result<Measured, Error> {
     sidebands(ctx, spec, 1)
+}
+
+/// `max_{k = 1, 2} |A_k^TD - A_k^HB| / |A_1^HB|`: the parametric force of
+/// the smooth-rail march against the harmonic balance, on preset `which`.
+fn balance(ctx: &Context, spec: &CaseSpec, which: usize) -> Result<Measured, Error> {
+    let v = arg(spec, "velocity")?;
+    let c = periodic_check(ctx, which, v)?;
+    let a1 = c.parametric_hb[0].norm();
+    let e = (0..2)
+        .map(|k| (c.parametric_td[k] - c.parametric_hb[k]).norm() / a1)
+        .fold(0.0, f64::max);
+    m_detail(
+        e,
+        format!(
+            "|A_1| HB {:.6e} N, TD {:.6e} N; |A_2| HB {:.4e} N, TD {:.4e} N; Q_p {:.1}..{:.1} N",
+            a1,
+            c.parametric_td[0].norm(),
+            c.parametric_hb[1].norm(),
+            c.parametric_td[1].norm(),
+            c.parametric.1,
+            c.parametric.0
+        ),
+    )
+}
+
+pub(super) fn periodic_balance_slab(ctx: &Context, spec: &CaseSpec) -> Result<Measured, Error> {
+    balance(ctx, spec, 0)
+}
+
+pub(super) fn periodic_balance_ballasted(
+    ctx: &Context,
+    spec: &CaseSpec,
+) -> Result<Measured, Error> {
+    balance(ctx, spec, 1)
 }
