@@ -1,0 +1,113 @@
+//! The time domain on the discretely supported track (docs/model.md §11.4,
+//! §11.5): kernel identities, the limit of a dense support spacing, the
+//! harmonic-count rules. The cross-validation of the march against the
+//! frequency domain with sidebands and against the harmonic balance is in
+//! the registry (`periodic_*` cases, run by tests/validation.rs).
+
+use std::f64::consts::PI;
+
+use wheelrail::config::Config;
+use wheelrail::green::{GreenOptions, PeriodicGreen};
+use wheelrail::system::System;
+use wheelrail::time_domain::RunSettings;
+use wheelrail::Error;
+
+/// The kernels' weights sum to their static gain: `sum_k w^p_k =
+/// alpha_p(0, V)` once the kernels have decayed within the run (the
+/// spectrum at `W = 0`); limited by the tail tolerance (1e-6 of the peak
+/// weight, spread over the kernel's ringing) and the harmonics' quadrature.
+const STATIC_GAIN_REL: f64 = 1e-6;
+
+#[test]
+fn kernel_weights_sum_to_the_quasi_static_harmonics() {
+    let sys = System::from_config(&Config::preset("slab-discrete").unwrap()).unwrap();
+    let (dt, n, m) = (4e-5, 20_000, 2);
+    let g = PeriodicGreen::new(sys.track(), 40.0, dt, n, m, &GreenOptions::default()).unwrap();
+    let a0 = g.quasi_static()[m].norm();
+    for p in -(m as i64)..=(m as i64) {
+        let s: num_complex::Complex64 = g.weights(p).iter().sum();
+        let e = (s - g.quasi_static()[(p + m as i64) as usize]).norm() / a0;
+        assert!(e <= STATIC_GAIN_REL, "p = {p}: {e:e}");
+    }
+    // g_0 is real, g_{-p} = conj(g_p)
+    assert!(g.weights(0).iter().all(|w| w.im == 0.0));
+    for (a, b) in g.weights(1).iter().zip(g.weights(-1)) {
+        assert!((a - b.conj()).norm() <= 1e-12 * a0);
+    }
+}
+
+/// The discrete track with the per-length values fixed tends to the
+/// continuous one as `L -> 0`: the bay-averaged moving receptance
+/// `alpha_0(Omega, V)` (what the kernel `g_0` transforms) deviates by
+/// `O(L^2)` below the pinned-pinned frequency.
+#[test]
+fn dense_supports_tend_to_the_continuous_track() {
+    let base = Config::preset("slab-discrete").unwrap();
+    let l0 = base.track.support_spacing_m;
+    let dev = |l: f64| -> f64 {
+        let mut c = base.clone();
+        let s = l / l0;
+        c.track.support_spacing_m = l;
+        c.track.support_pad_stiffness_n_per_m *= s;
+        c.track.support_pad_damping_n_s_per_m *= s;
+        c.track.support_mass_kg = c.track.support_mass_kg.map(|x| x * s);
+        c.track.support_foundation_stiffness_n_per_m =
+            c.track.support_foundation_stiffness_n_per_m.map(|x| x * s);
+        c.track.support_foundation_damping_n_s_per_m =
+            c.track.support_foundation_damping_n_s_per_m.map(|x| x * s);
+        let d = c.track.track().unwrap();
+        let e = c.track.continuous_equivalent().unwrap();
+        [50.0, 300.0, 600.0]
+            .iter()
+            .map(|f| {
+                let w = 2.0 * PI * f;
+                let a = d.receptance(w, 40.0).unwrap();
+                let b = e.receptance(w, 40.0).unwrap();
+                (a - b).norm() / b.norm()
+            })
+            .fold(0.0, f64::max)
+    };
+    let (d1, d2, d3) = (dev(l0), dev(l0 / 2.0), dev(l0 / 4.0));
+    assert!(d2 < d1 / 3.0 && d3 < d2 / 3.0, "{d1:e} {d2:e} {d3:e}");
+    assert!(d3 < 1e-2, "{d3:e}");
+}
+
+/// The harmonic count: a requested `M` whose left-out harmonics exceed the
+/// stated accuracy is refused naming the key and the smallest `M` that
+/// meets it; the automatic one meets it; a time step too coarse for the
+/// highest kept harmonic is refused.
+#[test]
+fn harmonic_count_rules() {
+    let cfg = Config::preset("slab-discrete").unwrap();
+    let sys = System::from_config(&cfg).unwrap();
+    let mut s = RunSettings::from_config(&cfg);
+    s.velocity = 60.0;
+    let r = s.resolve(&sys).unwrap();
+    let (m, tail) = (r.track_harmonics.unwrap(), r.harmonics_truncation.unwrap());
+    assert!(m >= 1 && tail <= s.track_harmonics_tolerance, "{m} {tail}");
+    s.track_harmonics = Some(1);
+    s.track_harmonics_tolerance = 1e-4;
+    match s.resolve(&sys) {
+        Err(Error::Parameter(p)) => {
+            let msg = p.to_string();
+            assert!(msg.contains("track harmonics M") && msg.contains("use M >="), "{msg}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // M = 64 at 100 m/s: M V / L = 9.8 kHz needs dt <= 5.1e-6 s
+    let mut s = RunSettings::from_config(&cfg);
+    s.velocity = 100.0;
+    s.track_harmonics = Some(64);
+    s.track_harmonics_tolerance = 0.5;
+    s.time_step = Some(6e-6);
+    match s.resolve(&sys) {
+        Err(Error::Parameter(p)) => {
+            assert!(p.to_string().contains("support-passing harmonic"), "{p}");
+        }
+        other => panic!("{other:?}"),
+    }
+    // a whole number in the configuration
+    let bad = "[solver]\ntrack_harmonics = 2.5\n";
+    let e = Config::from_toml_str(bad, "test").unwrap_err().to_string();
+    assert!(e.contains("solver.track_harmonics"), "{e}");
+}
