@@ -29,11 +29,8 @@ fn kernel_weights_sum_to_the_quasi_static_harmonics() {
         let e = (s - g.quasi_static()[(p + m as i64) as usize]).norm() / a0;
         assert!(e <= STATIC_GAIN_REL, "p = {p}: {e:e}");
     }
-    // g_0 is real, g_{-p} = conj(g_p)
+    // g_0 is real
     assert!(g.weights(0).iter().all(|w| w.im == 0.0));
-    for (a, b) in g.weights(1).iter().zip(g.weights(-1)) {
-        assert!((a - b.conj()).norm() <= 1e-12 * a0);
-    }
 }
 
 /// The discrete track with the per-length values fixed tends to the
@@ -42,6 +39,9 @@ fn kernel_weights_sum_to_the_quasi_static_harmonics() {
 /// `O(L^2)` below the pinned-pinned frequency.
 #[test]
 fn dense_supports_tend_to_the_continuous_track() {
+    // below the smeared track's critical speed (29 m/s: its sleeper layer
+    // has no bending stiffness)
+    const V: f64 = 20.0;
     let base = Config::preset("slab-discrete").unwrap();
     let l0 = base.track.support_spacing_m;
     let dev = |l: f64| -> f64 {
@@ -61,8 +61,8 @@ fn dense_supports_tend_to_the_continuous_track() {
             .iter()
             .map(|f| {
                 let w = 2.0 * PI * f;
-                let a = d.receptance(w, 40.0).unwrap();
-                let b = e.receptance(w, 40.0).unwrap();
+                let a = d.receptance(w, V).unwrap();
+                let b = e.receptance(w, V).unwrap();
                 (a - b).norm() / b.norm()
             })
             .fold(0.0, f64::max)
@@ -90,7 +90,10 @@ fn harmonic_count_rules() {
     match s.resolve(&sys) {
         Err(Error::Parameter(p)) => {
             let msg = p.to_string();
-            assert!(msg.contains("track harmonics M") && msg.contains("use M >="), "{msg}");
+            assert!(
+                msg.contains("track harmonics M") && msg.contains("use M >="),
+                "{msg}"
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -107,7 +110,8 @@ fn harmonic_count_rules() {
         other => panic!("{other:?}"),
     }
     // a whole number in the configuration
-    let bad = "[solver]\ntrack_harmonics = 2.5\n";
-    let e = Config::from_toml_str(bad, "test").unwrap_err().to_string();
+    let e = Config::from_toml_str("[solver]\ntrack_harmonics = 2.5\n", "test")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("solver.track_harmonics"), "{e}");
 }

@@ -470,6 +470,11 @@ impl SolverParams {
     /// The first [`ParameterError`] found.
     pub fn validate(&self) -> Result<(), ParameterError> {
         self.check_values(Self::SPEC.name)?;
+        self.check_whole_harmonics()
+    }
+
+    /// `track_harmonics` is a whole number.
+    fn check_whole_harmonics(&self) -> Result<(), ParameterError> {
         if let Some(m) = self.track_harmonics {
             if m.fract() != 0.0 {
                 return Err(ParameterError::Inconsistent {
@@ -598,6 +603,7 @@ impl Config {
         self.contact.check_either_or()?;
         self.wheelset.check_layout()?;
         self.study.check_sweep()?;
+        self.solver.check_whole_harmonics()?;
         Ok(())
     }
 

@@ -300,7 +300,8 @@ impl PeriodicGreen {
             let mut planner = FftPlanner::<f64>::new();
             let ifft = planner.plan_fft_inverse(fft_len);
             let scale = 1.0 / fft_len as f64;
-            let mut kernels: Vec<Vec<Complex64>> = (0..nh)
+            // p >= 0 only: g_{-p} = conj(g_p) exactly
+            let mut kernels: Vec<Vec<Complex64>> = (m..nh)
                 .into_par_iter()
                 .map(|p| {
                     let mut spec: Vec<Complex64> = (0..fft_len)
@@ -326,7 +327,7 @@ impl PeriodicGreen {
                 .collect();
             let wmax = analytic
                 .iter()
-                .zip(&kernels[m])
+                .zip(&kernels[0])
                 .map(|(a, b)| (a + b.re).abs())
                 .fold(0.0, f64::max);
             let tail = kernels
@@ -351,18 +352,24 @@ impl PeriodicGreen {
                 .into());
             }
             let used = n.min(half);
-            let mut weights = Vec::with_capacity(nh);
+            let mut upper = Vec::with_capacity(m + 1);
             for (p, k) in kernels.iter_mut().enumerate() {
                 let mut w: Vec<Complex64> = vec![Complex64::new(0.0, 0.0); n];
                 w[..used].copy_from_slice(&k[..used]);
-                if p == m {
+                if p == 0 {
                     for (wi, a) in w.iter_mut().zip(&analytic) {
                         // g_0 is real: its imaginary part is rounding
                         *wi = Complex64::new(wi.re + a, 0.0);
                     }
                 }
-                weights.push(w);
+                upper.push(w);
             }
+            let mut weights: Vec<Vec<Complex64>> = upper[1..]
+                .iter()
+                .rev()
+                .map(|w| w.iter().map(|z| z.conj()).collect())
+                .collect();
+            weights.extend(upper);
             return Ok(PeriodicGreen {
                 dt,
                 v,
