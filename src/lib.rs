@@ -33,6 +33,8 @@
 //!   step, stopped at the steady state), the plan of a run and its summary;
 //! - [`analysis`]: steady state (periodic excitations) and transient
 //!   statistics; [`frequency`]: `dQ/r = 1 / (alpha_w + alpha_r + 1/k_H)`;
+//! - [`wear`]: frictional-work wear on the Hertz patch and the linear
+//!   growth rate of corrugation per wheel passage (docs/model.md §13);
 //! - [`system`]: the assembled models of one case.
 //!
 //! Above the physics: [`config`] (the TOML configuration, one declaration
@@ -98,6 +100,7 @@ pub mod time_domain;
 pub mod tolerances;
 pub mod track;
 pub mod validation;
+pub mod wear;
 pub mod wheelset;
 
 pub use error::{Error, NumericalError, ParameterError, Result};

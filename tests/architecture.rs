@@ -17,6 +17,7 @@ const PHYSICS: &[&str] = &[
     "time_domain",
     "analysis",
     "frequency",
+    "wear",
     "system",
     "error",
     "tolerances",

@@ -127,8 +127,12 @@ fn the_configuration_table_matches_the_declarations() {
                 ),
                 None => panic!("{}: unset without a display", s.path),
             },
-            // the body keys: one value per body
-            (_, None) => assert_eq!(default, "per body", "{}", s.path),
+            // the keys of a list: one value per body or traffic group
+            (_, None) => assert!(
+                default == "per body" || default == "per group",
+                "{}",
+                s.path
+            ),
         }
         checked += 1;
     }

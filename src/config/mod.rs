@@ -72,11 +72,13 @@ pub mod declare;
 pub mod presets;
 pub mod schema;
 mod track;
+mod wear;
 mod wheelset;
 
 pub use crate::time_domain::Engine;
 pub use build::{keyed, keyed_parameter, PHYSICS_KEYS};
 pub use track::*;
+pub use wear::*;
 
 use std::sync::LazyLock;
 
@@ -584,6 +586,8 @@ section! {
         solver: SolverParams,
         /// Velocity sweep.
         study: StudyParams,
+        /// Wear and corrugation growth.
+        wear: WearSection,
     }
 }
 
