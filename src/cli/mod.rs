@@ -4,6 +4,7 @@
 //! with a one-line message on stderr and nothing on stdout; 1 any other
 //! failure (numerical, I/O, a failed validation case).
 
+mod growth;
 mod map;
 mod merge;
 mod models;
@@ -107,6 +108,25 @@ enum Command {
         /// Compute only shard K of N of the points (1-based) into DIR/points/; assemble with `merge`.
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
+    },
+    /// Linear corrugation growth rate per wheel passage over velocities and
+    /// wavelengths (docs/model.md §13), with a heat map.
+    Growth {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Velocities FROM:TO:STEP, m/s.
+        #[arg(long, value_name = "FROM:TO:STEP", allow_hyphen_values = true)]
+        velocity: String,
+        /// Corrugation wavelengths FROM:TO:STEP, m.
+        #[arg(long, value_name = "FROM:TO:STEP", allow_hyphen_values = true)]
+        wavelength: String,
+        /// Write growth.csv, growth.svg and summary.json here.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Print the rows and the fastest-growing wavelengths as JSON on stdout.
+        #[arg(long)]
+        json: bool,
     },
     /// Assemble the outputs of a sharded sweep, map or study from the points of its directories.
     Merge {
@@ -370,6 +390,16 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             } else {
                 Err(anyhow::anyhow!("some points of the map failed (see above)"))
             }
+        }
+        Command::Growth {
+            config,
+            velocity,
+            wavelength,
+            out,
+            json,
+        } => {
+            let cfg = load_config(&config)?;
+            growth::growth_command(cfg, &velocity, &wavelength, out, json)
         }
         Command::Merge { dirs, out } => {
             if merge::merge_command(&dirs, out)? {

@@ -71,7 +71,7 @@ pub enum DiscreteTransfer {
 }
 
 /// One point of the growth map.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct GrowthPoint {
     /// Velocity, m/s.
     pub velocity_m_per_s: f64,
@@ -114,7 +114,10 @@ impl GrowthMap {
             .map(|row| {
                 row.iter()
                     .filter(|p| p.growth_rate_per_passage > 0.0)
-                    .max_by(|a, b| a.growth_rate_per_passage.total_cmp(&b.growth_rate_per_passage))
+                    .max_by(|a, b| {
+                        a.growth_rate_per_passage
+                            .total_cmp(&b.growth_rate_per_passage)
+                    })
                     .map(|p| p.wavelength_m)
             })
             .collect()

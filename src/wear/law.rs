@@ -144,13 +144,8 @@ impl HertzPatch {
                     .into());
                 }
             }
-            let m = crate::math::numerics::brent_root(
-                f,
-                M_MIN,
-                hi,
-                1e-15,
-                "Hertz patch eccentricity",
-            )?;
+            let m =
+                crate::math::numerics::brent_root(f, M_MIN, hi, 1e-15, "Hertz patch eccentricity")?;
             let (k, e) = elliptic_ke(m.sqrt());
             let c = (3.0 * q0 * (k - e) / (2.0 * PI * e_star * small * m)).cbrt();
             (c, c * (1.0 - m).sqrt())
@@ -596,9 +591,18 @@ mod tests {
         };
         let e = mk(-1e-13, 0.3, 0.01).unwrap_err();
         assert_eq!(e.parameter(), names::WEAR_COEFFICIENT);
-        assert!(e.to_string().contains("1e-9") || e.to_string().contains("1e-09"), "{e}");
-        assert_eq!(mk(1e-13, 0.0, 0.01).unwrap_err().parameter(), names::FRICTION);
-        assert_eq!(mk(1e-13, 0.3, 0.5).unwrap_err().parameter(), names::CREEPAGE);
+        assert!(
+            e.to_string().contains("1e-9") || e.to_string().contains("1e-09"),
+            "{e}"
+        );
+        assert_eq!(
+            mk(1e-13, 0.0, 0.01).unwrap_err().parameter(),
+            names::FRICTION
+        );
+        assert_eq!(
+            mk(1e-13, 0.3, 0.5).unwrap_err().parameter(),
+            names::CREEPAGE
+        );
         assert_eq!(
             mk(1e-13, 0.3, f64::NAN).unwrap_err().parameter(),
             names::CREEPAGE
