@@ -25,6 +25,7 @@ use crate::wheelset::Wheelset;
 
 mod periodic;
 mod track;
+mod wear;
 
 pub(super) use periodic::compute as periodic_compute;
 pub use periodic::PeriodicCheck;
@@ -166,6 +167,29 @@ pub const EVALUATORS: &[Evaluator] = &[
     ev(
         "periodic_balance_ballasted",
         periodic::periodic_balance_ballasted,
+    ),
+    ev("wear_no_growth_limits", wear::wear_no_growth_limits),
+    ev("wear_uniform_lowering", wear::wear_uniform_lowering),
+    ev(
+        "wear_linear_vs_time_domain",
+        wear::wear_linear_vs_time_domain,
+    ),
+    ev(
+        "wear_amplitude_independence",
+        wear::wear_amplitude_independence,
+    ),
+    ev("wear_phase_rule", wear::wear_phase_rule),
+    ev(
+        "wear_slab_constant_frequency",
+        wear::wear_slab_constant_frequency,
+    ),
+    ev(
+        "wear_discrete_pinned_pinned",
+        wear::wear_discrete_pinned_pinned,
+    ),
+    ev(
+        "wear_pinned_pinned_wavelength",
+        wear::wear_pinned_pinned_wavelength,
     ),
     ev("wheelset_fe_vs_tmm", wheelset_fe_vs_tmm),
     ev("wheelset_mass", wheelset_mass),
