@@ -1,0 +1,180 @@
+//! Corrugation growth as a user meets it (docs/model.md §13): the keys of
+//! `wheelrail growth --json` and its files, the limits of the wear law
+//! through the command, a traffic mix, bad input, and the cost of the map.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wheelrail"))
+        .args(args)
+        .output()
+        .expect("run wheelrail")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("wheelrail-wear-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).expect("JSON on stdout")
+}
+
+fn config(name: &str, text: &str) -> PathBuf {
+    let d = tmp(name);
+    std::fs::create_dir_all(&d).unwrap();
+    let p = d.join("wear.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// The map of 91 speeds x 181 wavelengths on the continuous track takes
+/// about 0.13 s on 2 cores (measured); the bound leaves room for a loaded
+/// machine and a debug-free but cold run.
+const MAP_SECONDS: f64 = 5.0;
+
+#[test]
+fn growth_json_keys_and_files() {
+    let out = tmp("files");
+    let o = run(&[
+        "growth",
+        "--velocity",
+        "10:100:1",
+        "--wavelength",
+        "0.02:0.2:0.001",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let d = json(&o);
+    let rows = d["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 91 * 181);
+    for key in [
+        "velocity_m_per_s",
+        "wavelength_m",
+        "growth_rate_per_passage",
+    ] {
+        assert!(rows[0][key].is_f64(), "{key}");
+    }
+    let fastest = d["fastest_growing_wavelength_m"].as_array().unwrap();
+    assert_eq!(fastest.len(), 91);
+    // in the order of the velocities: the fastest-growing wavelength at
+    // 40..100 m/s is the 570 Hz of the validation case (constant frequency)
+    let v40 = fastest[30].as_f64().unwrap();
+    let v100 = fastest[90].as_f64().unwrap();
+    assert!(
+        (40.0 / v40 / (100.0 / v100) - 1.0).abs() < 0.03,
+        "{v40} {v100}"
+    );
+    assert!(d["timings"]["map_s"].as_f64().unwrap() < MAP_SECONDS);
+    for f in ["growth.csv", "growth.svg", "summary.json"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let csv = std::fs::read_to_string(out.join("growth.csv")).unwrap();
+    assert!(csv.starts_with("velocity_m_per_s,wavelength_m,f_hz,growth_rate_per_passage"));
+    assert_eq!(csv.lines().count(), 1 + 91 * 181);
+}
+
+#[test]
+fn no_creepage_nothing_grows() {
+    let cfg = config("nocreep", "[wear]\ncreepage = 0.0\n");
+    let d = json(&run(&[
+        "growth",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--velocity",
+        "20:80:30",
+        "--wavelength",
+        "0.02:0.2:0.01",
+        "--json",
+    ]));
+    assert!(d["fastest_growing_wavelength_m"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|x| x.is_null()));
+    assert!(d["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .all(|r| r["growth_rate_per_passage"].as_f64() == Some(0.0)));
+}
+
+#[test]
+fn a_traffic_mix_is_the_weighted_rate() {
+    let cfg = config(
+        "traffic",
+        "[[wear.traffic]]\nvelocity_m_per_s = 40.0\nweight = 3.0\n\
+         [[wear.traffic]]\nvelocity_m_per_s = 80.0\nweight = 1.0\n",
+    );
+    let d = json(&run(&[
+        "growth",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--velocity",
+        "40:80:40",
+        "--wavelength",
+        "0.05:0.1:0.01",
+        "--json",
+    ]));
+    let rows = d["rows"].as_array().unwrap();
+    let mix = d["traffic"]["rows"].as_array().unwrap();
+    assert_eq!(mix.len(), 6);
+    for (j, m) in mix.iter().enumerate() {
+        let g = |i: usize| rows[i * 6 + j]["growth_rate_per_passage"].as_f64().unwrap();
+        let expect = (3.0 * g(0) + g(1)) / 4.0;
+        let got = m["growth_rate_per_passage"].as_f64().unwrap();
+        // the same numbers summed in another order
+        assert!(
+            (got - expect).abs() <= 1e-12 * expect.abs(),
+            "{got} {expect}"
+        );
+    }
+}
+
+#[test]
+fn bad_input_is_refused() {
+    for (args, needle) in [
+        (
+            vec![
+                "growth",
+                "--velocity",
+                "10:500:10",
+                "--wavelength",
+                "0.02:0.1:0.01",
+            ],
+            "--velocity",
+        ),
+        (
+            vec![
+                "growth",
+                "--velocity",
+                "10:50:10",
+                "--wavelength",
+                "0.02:0.1",
+            ],
+            "--wavelength",
+        ),
+    ] {
+        let o = run(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(o.stdout.is_empty());
+        assert!(err.contains(needle), "{err}");
+    }
+    let cfg = config("bad", "[wear]\nwear_coefficient_m3_per_j = 1e-3\n");
+    let o = run(&[
+        "growth",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--velocity",
+        "10:50:10",
+        "--wavelength",
+        "0.02:0.1:0.01",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("wear.wear_coefficient_m3_per_j"));
+}
