@@ -94,7 +94,9 @@ impl WearSection {
     pub fn patch(&self, contact: &ContactParams) -> Result<HertzPatch, Error> {
         HertzPatch::from_geometry(
             contact.wheel_radius_m.unwrap_or(PAPER_WHEEL_RADIUS_M),
-            contact.rail_crown_radius_m.unwrap_or(PAPER_RAIL_CROWN_RADIUS_M),
+            contact
+                .rail_crown_radius_m
+                .unwrap_or(PAPER_RAIL_CROWN_RADIUS_M),
             contact.young_modulus_pa.unwrap_or(STEEL_YOUNG_MODULUS_PA),
             contact.poisson_ratio.unwrap_or(STEEL_POISSON_RATIO),
             contact.static_load_n,
