@@ -166,7 +166,6 @@ fn key_of(p: ParameterError) -> ParameterError {
 
 #[cfg(test)]
 mod tests {
-    use super::*;
     use crate::config::Config;
 
     #[test]
