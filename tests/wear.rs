@@ -178,3 +178,47 @@ fn bad_input_is_refused() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("wear.wear_coefficient_m3_per_j"));
 }
+
+/// One step of the wear loop against the linear rate: the time
+/// discretisation of the force (128 steps per cycle), the linear
+/// interpolation of the section profile ((k h)^2 / 12 = 4e-4 at 88 samples
+/// per wavelength) and of the force onto the samples (3e-4).
+const LOOP_TOL: f64 = 3e-3;
+
+#[test]
+fn one_loop_step_grows_like_the_linear_rate() {
+    use wheelrail::config::Config;
+    use wheelrail::excitation::HarmonicCorrugation;
+    use wheelrail::system::System;
+    use wheelrail::time_domain::{RunSettings, Solver};
+    use wheelrail::wear::{wear_pass, GrowthModel, RailSection};
+
+    let cfg = Config::default();
+    let system = System::from_config(&cfg).unwrap();
+    let law = cfg.wear.law(&cfg.contact).unwrap();
+    let (v, lambda, a, waves) = (50.0, 0.088, 1e-7, 4usize);
+    let corrugation = HarmonicCorrugation::new(a, lambda).unwrap();
+    let mut section =
+        RailSection::from_excitation(&corrugation, waves as f64 * lambda, waves * 88).unwrap();
+    let mut s = RunSettings::from_config(&cfg);
+    s.velocity = v;
+    let solver = Solver::new(&system, s.resolve_for(&system, &section).unwrap()).unwrap();
+    let before = section.harmonic(waves);
+    let passes = 1000.0;
+    // too many passes per step: refused, the profile unchanged
+    let e = wear_pass(&solver, &law, &mut section, v, 1e7).unwrap_err();
+    assert!(e.to_string().contains("passes per step"), "{e}");
+    assert_eq!(section.harmonic(waves), before);
+    let out = wear_pass(&solver, &law, &mut section, v, passes).unwrap();
+    assert!(out.lowered_m > 0.0);
+    let g_loop = ((section.harmonic(waves) / before).re - 1.0) / passes;
+    let g = GrowthModel::new(&system, law)
+        .velocity_row(v, &[lambda])
+        .unwrap()[0]
+        .growth_rate_per_passage;
+    assert!(g > 0.0);
+    assert!(
+        (g_loop / g - 1.0).abs() < LOOP_TOL,
+        "loop {g_loop:e}, linear {g:e}"
+    );
+}

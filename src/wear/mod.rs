@@ -15,12 +15,14 @@
 
 pub mod growth;
 pub mod law;
+pub mod section;
 
 pub use growth::{
     growth_rate, no_contact_filter, ContactFilter, DiscreteTransfer, GrowthMap, GrowthModel,
     GrowthPoint, TrafficGroup,
 };
 pub use law::{HertzPatch, SlipLaw, WearLaw, WearParams};
+pub use section::{wear_pass, PassOutcome, RailSection};
 
 /// Applies the wear `w` (m, one value per sample) of one passage to the
 /// rail profile `r` (m, the height of the running surface, upwards
