@@ -13,6 +13,7 @@ mod study;
 mod sweep;
 mod track;
 mod validate;
+mod wear_loop;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -127,6 +128,22 @@ enum Command {
         /// Print the rows and the fastest-growing wavelengths as JSON on stdout.
         #[arg(long)]
         json: bool,
+    },
+    /// The non-linear wear loop on a periodic rail section (continuous track,
+    /// docs/model.md §13); resumable with --out.
+    WearLoop {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Number of wheel passages.
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
+        passes: String,
+        /// Velocity, m/s.
+        #[arg(long, value_name = "V", allow_hyphen_values = true)]
+        velocity: String,
+        /// Write profile.csv, wear_loop.json and the resumable state here.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
     },
     /// Assemble the outputs of a sharded sweep, map or study from the points of its directories.
     Merge {
@@ -400,6 +417,15 @@ fn run(cli: Cli) -> anyhow::Result<()> {
         } => {
             let cfg = load_config(&config)?;
             growth::growth_command(cfg, &velocity, &wavelength, out, json)
+        }
+        Command::WearLoop {
+            config,
+            passes,
+            velocity,
+            out,
+        } => {
+            let cfg = load_config(&config)?;
+            wear_loop::wear_loop_command(cfg, &passes, &velocity, out)
         }
         Command::Merge { dirs, out } => {
             if merge::merge_command(&dirs, out)? {
