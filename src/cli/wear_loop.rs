@@ -53,7 +53,7 @@ pub fn wear_loop_command(
     out: Option<PathBuf>,
 ) -> anyhow::Result<()> {
     let total = parse_number("--passes", passes)?;
-    if !(total >= 1.0 && total <= 1e12) {
+    if !(1.0..=1e12).contains(&total) {
         return Err(UsageError(format!("--passes = {passes} is not in 1..1e12")).into());
     }
     let v = parse_as_key("--velocity", velocity, "excitation.velocity_m_per_s")?;
