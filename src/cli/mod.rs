@@ -4,6 +4,7 @@
 //! with a one-line message on stderr and nothing on stdout; 1 any other
 //! failure (numerical, I/O, a failed validation case).
 
+mod growth;
 mod map;
 mod merge;
 mod models;
@@ -12,6 +13,7 @@ mod study;
 mod sweep;
 mod track;
 mod validate;
+mod wear_loop;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -107,6 +109,41 @@ enum Command {
         /// Compute only shard K of N of the points (1-based) into DIR/points/; assemble with `merge`.
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
+    },
+    /// Linear corrugation growth rate per wheel passage over velocities and
+    /// wavelengths (docs/model.md §13), with a heat map.
+    Growth {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Velocities FROM:TO:STEP, m/s.
+        #[arg(long, value_name = "FROM:TO:STEP", allow_hyphen_values = true)]
+        velocity: String,
+        /// Corrugation wavelengths FROM:TO:STEP, m.
+        #[arg(long, value_name = "FROM:TO:STEP", allow_hyphen_values = true)]
+        wavelength: String,
+        /// Write growth.csv, growth.svg and summary.json here.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Print the rows and the fastest-growing wavelengths as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The non-linear wear loop on a periodic rail section (continuous track,
+    /// docs/model.md §13); resumable with --out.
+    WearLoop {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Number of wheel passages.
+        #[arg(long, value_name = "N", allow_hyphen_values = true)]
+        passes: String,
+        /// Velocity, m/s.
+        #[arg(long, value_name = "V", allow_hyphen_values = true)]
+        velocity: String,
+        /// Write profile.csv, wear_loop.json and the resumable state here.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
     },
     /// Assemble the outputs of a sharded sweep, map or study from the points of its directories.
     Merge {
@@ -370,6 +407,25 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             } else {
                 Err(anyhow::anyhow!("some points of the map failed (see above)"))
             }
+        }
+        Command::Growth {
+            config,
+            velocity,
+            wavelength,
+            out,
+            json,
+        } => {
+            let cfg = load_config(&config)?;
+            growth::growth_command(cfg, &velocity, &wavelength, out, json)
+        }
+        Command::WearLoop {
+            config,
+            passes,
+            velocity,
+            out,
+        } => {
+            let cfg = load_config(&config)?;
+            wear_loop::wear_loop_command(cfg, &passes, &velocity, out)
         }
         Command::Merge { dirs, out } => {
             if merge::merge_command(&dirs, out)? {
