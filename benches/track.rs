@@ -6,6 +6,11 @@
 //! - `discrete/harmonics_m8/{eb,timoshenko}`: the receptance harmonics
 //!   `alpha_p`, `p = -8..8`, at 30 m/s, one frequency per iteration
 //!   (cycling over 100..2000 Hz);
+//! - `discrete_grid/harmonics_m8_grid1000/{eb,timoshenko}`: the same
+//!   harmonics at 1000 frequencies 5..5000 Hz in one call of
+//!   `receptance_harmonics_grid` (parallel blocks, warm starts), one grid
+//!   per iteration; `discrete_grid/harmonics_m8_loop1000/...`: the same
+//!   grid as 1000 single-frequency calls (the reference for the grid API);
 //! - `continuous/slab_moving`: today's slab track, `alpha_r(Omega, V)` at the
 //!   default 84 m/s along a frequency sequence (the plan object), one
 //!   frequency per iteration; `continuous/slab_stationary`: the same at V = 0.
@@ -19,6 +24,9 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, Criterion};
 use wheelrail::config::Config;
 use wheelrail::system::System;
+use wheelrail::track::discrete::harmonics::{
+    receptance_harmonics, receptance_harmonics_grid, HarmonicsOptions,
+};
 use wheelrail::track::{DiscreteTrack, DiscreteTrackParams, RailBeam, SupportMass};
 
 fn track(timoshenko: bool) -> DiscreteTrack {
@@ -78,6 +86,35 @@ fn bench_discrete(c: &mut Criterion) {
     g.finish();
 }
 
+fn bench_discrete_grid(c: &mut Criterion) {
+    let mut g = c.benchmark_group("discrete_grid");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(8));
+    let opts = HarmonicsOptions::default();
+    let ws = frequencies(5.0, 5000.0, 1000);
+    for (name, timo) in [("eb", false), ("timoshenko", true)] {
+        let t = track(timo);
+        g.bench_function(format!("harmonics_m8_grid1000/{name}"), |b| {
+            b.iter(|| {
+                black_box(
+                    receptance_harmonics_grid(&t, black_box(&ws), 30.0, 8, &opts)
+                        .expect("harmonics"),
+                )
+            })
+        });
+        g.bench_function(format!("harmonics_m8_loop1000/{name}"), |b| {
+            b.iter(|| {
+                let h: Vec<_> = ws
+                    .iter()
+                    .map(|&w| receptance_harmonics(&t, black_box(w), 30.0, 8, &opts).expect("h"))
+                    .collect();
+                black_box(h)
+            })
+        });
+    }
+    g.finish();
+}
+
 fn bench_continuous(c: &mut Criterion) {
     let cfg = Config::default();
     let sys = System::from_config(&cfg).expect("system");
@@ -98,5 +135,10 @@ fn bench_continuous(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_discrete, bench_continuous);
+criterion_group!(
+    benches,
+    bench_discrete,
+    bench_discrete_grid,
+    bench_continuous
+);
 criterion_main!(benches);

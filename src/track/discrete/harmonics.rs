@@ -30,7 +30,7 @@ use std::f64::consts::PI;
 
 use num_complex::Complex64;
 
-use super::quadrature::integrate_vec;
+use super::quadrature::{integrate_pieces, partition, split_at, Partition, GK15};
 use super::{names, DiscreteTrack};
 use crate::error::{Error, ParameterError};
 use crate::track::check_velocity_below;
@@ -139,14 +139,15 @@ struct Flexibility {
 }
 
 impl Flexibility {
-    fn new(rail: &crate::track::rail::RailBeam, w: Complex64) -> Self {
-        let d = rail.damping_factor(w);
+    /// At the real frequency `w` (rad/s).
+    fn new(rail: &crate::track::rail::RailBeam, w: f64) -> Self {
+        let d = Complex64::new(1.0, w * rail.damping_time_s);
         let ei = rail.bending_stiffness_n_m2 * d;
         let m = rail.mass_kg_per_m;
         let w2 = w * w;
         match rail.shear {
             None => Flexibility {
-                a: [-m * w2, Complex64::new(0.0, 0.0), ei],
+                a: [Complex64::new(-m * w2, 0.0), Complex64::new(0.0, 0.0), ei],
                 b: [ONE, Complex64::new(0.0, 0.0)],
             },
             Some(sh) => {
@@ -167,7 +168,137 @@ impl Flexibility {
     #[inline]
     fn at(&self, k: f64) -> Complex64 {
         let s = k * k;
-        (self.b[1] * s + self.b[0]) / ((self.a[2] * s + self.a[1]) * s + self.a[0])
+        cdiv(
+            self.b[1] * s + self.b[0],
+            (self.a[2] * s + self.a[1]) * s + self.a[0],
+        )
+    }
+}
+
+/// `a / b` with one real division (the same unscaled `|b|^2` as
+/// [`Complex64`]'s division; the magnitudes here stay far from overflow).
+#[inline]
+fn cdiv(a: Complex64, b: Complex64) -> Complex64 {
+    let r = 1.0 / b.norm_sqr();
+    Complex64::new(
+        (a.re * b.re + a.im * b.im) * r,
+        (a.im * b.re - a.re * b.im) * r,
+    )
+}
+
+/// Principal square root by the real formula (no polar form; the branch
+/// of [`Complex64::sqrt`], the cut on the negative real axis following the
+/// sign of the imaginary part). Magnitudes here stay far below overflow
+/// (`|z| < 1e100`), so `|z|` needs no scaling.
+#[inline]
+fn csqrt(z: Complex64) -> Complex64 {
+    let r = (z.re * z.re + z.im * z.im).sqrt();
+    if r == 0.0 {
+        return Complex64::new(0.0, z.im);
+    }
+    let t = (0.5 * (z.re.abs() + r)).sqrt();
+    if z.re >= 0.0 {
+        Complex64::new(t, z.im / (2.0 * t))
+    } else {
+        Complex64::new(z.im.abs() / (2.0 * t), t.copysign(z.im))
+    }
+}
+
+/// The quantities of the integrand that depend on the frequency
+/// `w = Omega + k V` alone: the flexibility, the two free waves (as in
+/// [`crate::track::rail::RailBeam::free_waves_complex`], `Im k_j < 0`) in
+/// the form the lattice sum needs, and the support stiffness.
+struct AtFrequency {
+    flex: Flexibility,
+    /// `u_j = k_j L`.
+    u: [Complex64; 2],
+    /// `i a_j`, m/N.
+    ia: [Complex64; 2],
+    /// `lambda_j = e^{-i u'_j}` on the decaying branch `u'_j` (see
+    /// [`lattice_regular`]), and whether `u_j` was flipped to reach it.
+    lam: [Complex64; 2],
+    flip: [bool; 2],
+    /// `K_s(w)`, N/m.
+    ks: Complex64,
+}
+
+impl AtFrequency {
+    fn new(track: &DiscreteTrack, w: f64) -> Self {
+        let p = &track.p;
+        let l = p.spacing_m;
+        let flex = Flexibility::new(&p.rail, w);
+        let [c0, c1, c2] = flex.a;
+        let s = match p.rail.shear {
+            None => {
+                let r = csqrt(-c0 / c2);
+                [r, -r]
+            }
+            Some(_) => {
+                let disc = csqrt(c1 * c1 - 4.0 * c2 * c0);
+                let q = if (c1.conj() * disc).re >= 0.0 {
+                    -0.5 * (c1 + disc)
+                } else {
+                    -0.5 * (c1 - disc)
+                };
+                [q / c2, c0 / q]
+            }
+        };
+        let mut u = [Complex64::new(0.0, 0.0); 2];
+        let mut ia = u;
+        let mut lam = u;
+        let mut flip = [false; 2];
+        for j in 0..2 {
+            let mut k = csqrt(s[j]);
+            // the test of free_waves_complex, |Im k| against 1e-14 |k|
+            let tiny2 = 1e-28 * k.norm_sqr();
+            let small = k.im * k.im <= tiny2;
+            if (k.im > 0.0 && !small) || (small && k.re < 0.0) {
+                k = -k;
+            }
+            let k2 = k * k;
+            let b = flex.b[1] * k2 + flex.b[0];
+            let da = 4.0 * c2 * k2 * k + 2.0 * c1 * k;
+            // i a_j = i (-i b / da) = b / da
+            ia[j] = cdiv(b, da);
+            u[j] = k * l;
+            flip[j] = u[j].im > 0.0;
+            let uu = if flip[j] { -u[j] } else { u[j] };
+            // e^{-i uu} = e^{Im uu} (cos Re uu - i sin Re uu)
+            let (sn, cs) = uu.re.sin_cos();
+            lam[j] = uu.im.exp() * Complex64::new(cs, -sn);
+        }
+        AtFrequency {
+            flex,
+            u,
+            ia,
+            lam,
+            flip,
+            ks: p.support_stiffness(Complex64::new(w, 0.0)),
+        }
+    }
+
+    /// `S0'(k, w)` at `v = k L`, the regular part of the lattice sum
+    /// `S0 = S0' + H0(k, w) / L` (see [`lattice_regular`]).
+    #[inline]
+    fn lattice_regular_sum(&self, v: f64) -> Complex64 {
+        let series = v.abs() < SERIES_RADIUS;
+        let cv = v.cos();
+        let mut s = Complex64::new(0.0, 0.0);
+        for j in 0..2 {
+            let u = self.u[j];
+            let d = if series && u.norm_sqr() < SERIES_RADIUS * SERIES_RADIUS {
+                lattice_regular(u, v)
+            } else {
+                let lam = self.lam[j];
+                let l2 = lam * lam;
+                // (1 - lam z)(1 - lam conj z) = 1 - 2 lam cos v + lam^2, z = e^{-iv}
+                let r = cdiv(-I * (ONE - l2), ONE + l2 - 2.0 * cv * lam);
+                let r = if self.flip[j] { -r } else { r };
+                r - cdiv(2.0 * u, v * v - u * u)
+            };
+            s += self.ia[j] * d;
+        }
+        s
     }
 }
 
@@ -175,6 +306,7 @@ impl Flexibility {
 /// `S0 = sum_n G0(n L, w) e^{-i k n L} = S0' + H0(k, w) / L` split into its
 /// regular part and the `j = 0` term, the support stiffness and the rail
 /// flexibility at `w`.
+#[cfg(test)]
 fn lattice_sum(track: &DiscreteTrack, k: f64, w: f64) -> (Complex64, Complex64, Flexibility) {
     let p = &track.p;
     let wc = Complex64::new(w, 0.0);
@@ -185,7 +317,7 @@ fn lattice_sum(track: &DiscreteTrack, k: f64, w: f64) -> (Complex64, Complex64, 
     for f in &waves {
         s += I * f.amplitude * lattice_regular(f.wavenumber * l, v);
     }
-    (s, p.support_stiffness(wc), Flexibility::new(&p.rail, wc))
+    (s, p.support_stiffness(wc), Flexibility::new(&p.rail, w))
 }
 
 /// The harmonics `alpha_p(Omega, V)`, `p = -M..M` (index `p + M`), m/N, of
@@ -229,6 +361,64 @@ pub fn harmonics_with_estimate(
     m: usize,
     opts: &HarmonicsOptions,
 ) -> Result<Harmonics, Error> {
+    check_arguments(track, v, m)?;
+    harmonics_from(track, omega, v, m, opts, None).map(|(h, _)| h)
+}
+
+/// Frequencies per block of [`receptance_harmonics_grid`]: a block is
+/// computed in order by one thread, every frequency after the first
+/// starting from the first one's converged partition.
+pub const GRID_BLOCK: usize = 8;
+
+/// The harmonics `alpha_p(Omega_i, V)`, `p = -M..M` (index `p + M`), m/N,
+/// at every frequency of `omegas` (rad/s, any sign and order) for one
+/// velocity `V` (m/s): element `i` of the result belongs to `omegas[i]`.
+///
+/// The frequencies are taken in blocks of [`GRID_BLOCK`] consecutive
+/// entries, in parallel (rayon); within a block every frequency after the
+/// first starts its adaptive quadrature from the first one's converged
+/// partition instead of the break points alone (at `V > 0`; at `V = 0`
+/// every frequency starts afresh). Each result meets the same tolerance as
+/// [`receptance_harmonics`] (it agrees with it to that tolerance, not
+/// bit for bit), and the results do not depend on the number of threads.
+/// Neighbouring frequencies (a sorted grid) profit most.
+///
+/// # Errors
+/// As [`receptance_harmonics`], for the first failing frequency in
+/// `omegas`' order.
+pub fn receptance_harmonics_grid(
+    track: &DiscreteTrack,
+    omegas: &[f64],
+    v: f64,
+    m: usize,
+    opts: &HarmonicsOptions,
+) -> Result<Vec<Vec<Complex64>>, Error> {
+    use rayon::prelude::*;
+    check_arguments(track, v, m)?;
+    let blocks: Vec<Result<Vec<Vec<Complex64>>, Error>> = omegas
+        .par_chunks(GRID_BLOCK)
+        .map(|block| {
+            let mut out = Vec::with_capacity(block.len());
+            let mut start: Option<Partition> = None;
+            for &omega in block {
+                let (h, part) = harmonics_from(track, omega, v, m, opts, start.as_ref())?;
+                if v > 0.0 && start.is_none() {
+                    start = Some(part);
+                }
+                out.push(h.values);
+            }
+            Ok(out)
+        })
+        .collect();
+    let mut all = Vec::with_capacity(omegas.len());
+    for b in blocks {
+        all.extend(b?);
+    }
+    Ok(all)
+}
+
+/// The checks of [`receptance_harmonics`] that do not depend on `Omega`.
+fn check_arguments(track: &DiscreteTrack, v: f64, m: usize) -> Result<(), Error> {
     check_velocity_below(v, track.v_cr)?;
     if m > MAX_HARMONICS {
         return Err(ParameterError::OutOfRange {
@@ -237,14 +427,6 @@ pub fn harmonics_with_estimate(
             unit: "",
             min: 0.0,
             max: MAX_HARMONICS as f64,
-        }
-        .into());
-    }
-    if !omega.is_finite() {
-        return Err(ParameterError::NotFinite {
-            parameter: "frequency Omega".into(),
-            value: omega,
-            unit: "rad/s",
         }
         .into());
     }
@@ -258,11 +440,113 @@ pub fn harmonics_with_estimate(
         }
         .into());
     }
+    Ok(())
+}
+
+/// The harmonics at one frequency (arguments checked by
+/// [`check_arguments`]), starting from the break points or, when given,
+/// from `start` (a converged partition of a neighbouring frequency at the
+/// same `V` and `M`; the break at `w = 0` is added to it); also returns
+/// the converged partition.
+fn harmonics_from(
+    track: &DiscreteTrack,
+    omega: f64,
+    v: f64,
+    m: usize,
+    opts: &HarmonicsOptions,
+    start: Option<&Partition>,
+) -> Result<(Harmonics, Partition), Error> {
+    if !omega.is_finite() {
+        return Err(ParameterError::NotFinite {
+            parameter: "frequency Omega".into(),
+            value: omega,
+            unit: "rad/s",
+        }
+        .into());
+    }
     let l = track.p.spacing_m;
     let g = 2.0 * PI / l;
 
     let n = 2 * m + 1;
-    // break points
+    let kmax = (2 * (m + EXTRA_ZONES) + 1) as f64 * PI / l;
+    let ends = (-kmax, kmax);
+    let part = match start {
+        Some(p) => {
+            let mut p = p.clone();
+            if v > 0.0 {
+                split_at(&mut p, -omega / v);
+            }
+            p
+        }
+        None => partition(&break_points(track, omega, v, m)),
+    };
+    let inv2pi = 1.0 / (2.0 * PI);
+    let clamp = |w: f64| {
+        if w.abs() < W_MIN {
+            if w < 0.0 {
+                -W_MIN
+            } else {
+                W_MIN
+            }
+        } else {
+            w
+        }
+    };
+    // at V = 0 the frequency, so everything but the lattice sum, is fixed
+    let fixed = (v == 0.0).then(|| AtFrequency::new(track, clamp(omega)));
+    let integrand = |k: f64, out: &mut [Complex64]| {
+        let own;
+        let at = match &fixed {
+            Some(f) => f,
+            None => {
+                own = AtFrequency::new(track, clamp(omega + k * v));
+                &own
+            }
+        };
+        let s0r = at.lattice_regular_sum(k * l);
+        let ks = at.ks;
+        let flex = &at.flex;
+        let h0 = flex.at(k);
+        let num = ONE + ks * s0r;
+        let den = num + ks * h0 / l;
+        let rden = cdiv(Complex64::new(inv2pi, 0.0), den);
+        let common = -ks * h0 / l * rden;
+        for (i, o) in out.iter_mut().enumerate() {
+            let p = i as i64 - m as i64;
+            *o = if p == 0 {
+                h0 * num * rden
+            } else {
+                common * flex.at(k - p as f64 * g)
+            };
+        }
+    };
+    let (r, part) = integrate_pieces(
+        &GK15,
+        integrand,
+        n,
+        ends,
+        &part,
+        opts.rel_tol,
+        0.0,
+        opts.max_evaluations,
+    )?;
+    Ok((
+        Harmonics {
+            values: r.value,
+            error_estimate: r.error,
+            evaluations: r.evaluations,
+        },
+        part,
+    ))
+}
+
+/// The break points of the wavenumber integral (1/m, sorted): the
+/// Brillouin-zone edges `(2 n + 1) pi / L`, `|n| <= M + 2`, `k = 0`, the
+/// wavenumber of `w = 0` (`k = -Omega / V`) and, at `V = 0`, the real parts
+/// of the Floquet wavenumbers in every zone.
+fn break_points(track: &DiscreteTrack, omega: f64, v: f64, m: usize) -> Vec<f64> {
+    let l = track.p.spacing_m;
+    let g = 2.0 * PI / l;
     let zones = m + EXTRA_ZONES;
     let mut breaks: Vec<f64> = (0..=zones)
         .flat_map(|j| {
@@ -293,45 +577,212 @@ pub fn harmonics_with_estimate(
     }
     breaks.sort_by(f64::total_cmp);
     breaks.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * kmax);
-    let inv2pi = 1.0 / (2.0 * PI);
-    let integrand = |k: f64, out: &mut [Complex64]| {
-        let mut w = omega + k * v;
-        if w.abs() < W_MIN {
-            w = if w < 0.0 { -W_MIN } else { W_MIN };
-        }
-        let (s0r, ks, flex) = lattice_sum(track, k, w);
-        let h0 = flex.at(k);
-        let h = |kk: f64| flex.at(kk);
-        let num = ONE + ks * s0r;
-        let den = num + ks * h0 / l;
-        let common = ks * h0 / (l * den);
-        for (i, o) in out.iter_mut().enumerate() {
-            let p = i as i64 - m as i64;
-            *o = if p == 0 {
-                h0 * num / den * inv2pi
-            } else {
-                -common * h(k - p as f64 * g) * inv2pi
-            };
-        }
-    };
-    let r = integrate_vec(
-        integrand,
-        n,
-        &breaks,
-        opts.rel_tol,
-        0.0,
-        opts.max_evaluations,
-    )?;
-    Ok(Harmonics {
-        values: r.value,
-        error_estimate: r.error,
-        evaluations: r.evaluations,
-    })
+    breaks
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::track::discrete::{DiscreteTrackParams, SupportMass};
+    use crate::track::rail::RailBeam;
+
+    /// The fast per-frequency form of the integrand against the free-wave
+    /// form it replaces ([`lattice_sum`]): the same formulas in a different
+    /// order of operations; rounding, amplified near the cancelling pole
+    /// term `2u / (v^2 - u^2)`.
+    const FAST_VS_FREE_WAVES: f64 = 1e-10;
+
+    /// Harmonics of the quadrature against the `rel_tol = 1e-10` reference,
+    /// relative to `|alpha_0|`: the bound of `tests/discrete_track.rs`
+    /// (the default tolerance 1e-5 is on the conservative `|K15 - G7|`
+    /// estimate; the largest actual error observed on these tracks,
+    /// 0..5 kHz, 0..100 m/s, was 9.3e-7).
+    const HARMONICS_ACTUAL_REL: f64 = 1e-6;
+
+    /// The rails and supports of `wheelrail params --preset slab-discrete`
+    /// and `--preset ballasted-discrete`, each with both rail beams.
+    fn presets() -> Vec<(&'static str, DiscreteTrack)> {
+        let eb = RailBeam::euler_bernoulli(60.0, 6.4e6)
+            .unwrap()
+            .with_damping_time(3e-6)
+            .unwrap();
+        let ti = RailBeam::timoshenko(60.0, 6.4e6, 2.49e8, 0.24)
+            .unwrap()
+            .with_damping_time(3e-6)
+            .unwrap();
+        let slab = |rail| DiscreteTrackParams {
+            rail,
+            spacing_m: 0.65,
+            pad_stiffness_n_per_m: 9.1e7,
+            pad_damping_n_s_per_m: 43550.0,
+            support_mass: Some(SupportMass {
+                mass_kg: 585.0,
+                foundation_stiffness_n_per_m: 9.75e7,
+                foundation_damping_n_s_per_m: 65000.0,
+            }),
+        };
+        let ballasted = |rail| DiscreteTrackParams {
+            rail,
+            spacing_m: 0.6,
+            pad_stiffness_n_per_m: 2e8,
+            pad_damping_n_s_per_m: 30000.0,
+            support_mass: Some(SupportMass {
+                mass_kg: 150.0,
+                foundation_stiffness_n_per_m: 1e8,
+                foundation_damping_n_s_per_m: 80000.0,
+            }),
+        };
+        vec![
+            ("slab-discrete EB", DiscreteTrack::new(&slab(eb)).unwrap()),
+            (
+                "slab-discrete Timoshenko",
+                DiscreteTrack::new(&slab(ti)).unwrap(),
+            ),
+            (
+                "ballasted-discrete EB",
+                DiscreteTrack::new(&ballasted(eb)).unwrap(),
+            ),
+            (
+                "ballasted-discrete Timoshenko",
+                DiscreteTrack::new(&ballasted(ti)).unwrap(),
+            ),
+        ]
+    }
+
+    fn max_rel(h: &[Complex64], r: &[Complex64], m: usize) -> f64 {
+        h.iter()
+            .zip(r)
+            .map(|(a, b)| (a - b).norm())
+            .fold(0.0, f64::max)
+            / r[m].norm()
+    }
+
+    #[test]
+    fn csqrt_is_the_principal_root() {
+        for z in [
+            Complex64::new(3.0, 4.0),
+            Complex64::new(-3.0, 4.0),
+            Complex64::new(-3.0, -4.0),
+            Complex64::new(-2.0, 0.0),
+            Complex64::new(-2.0, -0.0),
+            Complex64::new(1e-30, -5e20),
+            Complex64::new(0.0, 0.0),
+        ] {
+            let (a, b) = (csqrt(z), z.sqrt());
+            assert!((a - b).norm() <= 1e-15 * b.norm(), "{z}: {a} vs {b}");
+            assert_eq!(a.im.is_sign_negative(), b.im.is_sign_negative(), "{z}");
+        }
+    }
+
+    #[test]
+    fn fast_integrand_matches_the_free_wave_form() {
+        for (name, t) in presets() {
+            let l = t.p.spacing_m;
+            for w in [-2500.0, -1.0, 3e-3, 40.0, 900.0, 6283.0, 20000.0, 4e5] {
+                let at = AtFrequency::new(&t, w);
+                for k in [
+                    -230.0, -31.0, -4.9, -0.3, 0.0, 0.2, 2.0, 5.3, 17.0, 150.0, 3e4,
+                ] {
+                    let (s0r, ks, flex) = lattice_sum(&t, k, w);
+                    let fast = at.lattice_regular_sum(k * l);
+                    // compare where it matters: in the denominator 1 + K_s S0
+                    let scale = 1.0 + (ks * s0r).norm();
+                    assert!(
+                        (ks * (fast - s0r)).norm() <= FAST_VS_FREE_WAVES * scale,
+                        "{name} w = {w} k = {k}: {fast} vs {s0r}"
+                    );
+                    assert!((at.ks - ks).norm() <= 1e-15 * ks.norm());
+                    let (a, b) = (at.flex.at(k + 1.0), flex.at(k + 1.0));
+                    assert!((a - b).norm() <= 1e-14 * b.norm(), "{name}: {a} vs {b}");
+                }
+            }
+        }
+    }
+
+    /// The stated accuracy of the default options, single frequency and
+    /// grid, on the discrete presets against `rel_tol = 1e-10`: both rail
+    /// beams, `V = 0, 10, 50, 100` m/s, 0..5 kHz and around the
+    /// pinned-pinned frequency; the error estimate bounds the error.
+    #[test]
+    fn harmonics_meet_the_stated_accuracy_on_the_discrete_presets() {
+        let m = 8;
+        let fine = HarmonicsOptions {
+            rel_tol: 1e-10,
+            max_evaluations: 4_000_000,
+        };
+        let opts = HarmonicsOptions::default();
+        let mut worst: f64 = 0.0;
+        for (name, t) in presets() {
+            let fpp = t.pinned_pinned_frequency_hz();
+            for v in [0.0, 10.0, 50.0, 100.0] {
+                for f in [
+                    0.0,
+                    30.0,
+                    250.0,
+                    800.0,
+                    0.995 * fpp,
+                    1.005 * fpp,
+                    2500.0,
+                    5000.0,
+                ] {
+                    let w = 2.0 * PI * f;
+                    let r = harmonics_with_estimate(&t, w, v, m, &fine).unwrap();
+                    let h = harmonics_with_estimate(&t, w, v, m, &opts).unwrap();
+                    let e = max_rel(&h.values, &r.values, m);
+                    assert!(e <= HARMONICS_ACTUAL_REL, "{name} V = {v} f = {f}: {e:e}");
+                    assert!(
+                        h.error_estimate >= e * r.values[m].norm(),
+                        "{name} V = {v} f = {f}: the estimate bounds the error"
+                    );
+                    // the same frequency as the second of a grid block
+                    let g = receptance_harmonics_grid(&t, &[w - 40.0, w], v, m, &opts).unwrap();
+                    let eg = max_rel(&g[1], &r.values, m);
+                    assert!(
+                        eg <= HARMONICS_ACTUAL_REL,
+                        "{name} V = {v} f = {f}: grid {eg:e}"
+                    );
+                    worst = worst.max(e).max(eg);
+                }
+            }
+        }
+        eprintln!("largest error of the harmonics against rel_tol = 1e-10: {worst:e}");
+    }
+
+    /// The grid equals the single-frequency harmonics to the quadrature
+    /// tolerance, and does not depend on the number of threads (bit for
+    /// bit).
+    #[test]
+    fn grid_agrees_with_single_frequencies_for_any_thread_count() {
+        let (_, t) = presets().swap_remove(3);
+        let m = 4;
+        let opts = HarmonicsOptions::default();
+        let ws: Vec<f64> = (0..21)
+            .map(|i| 2.0 * PI * (10.0 + 97.0 * i as f64))
+            .collect();
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| receptance_harmonics_grid(&t, &ws, 40.0, m, &opts).unwrap())
+        };
+        let one = run(1);
+        assert_eq!(one, run(3), "thread count changed the grid");
+        assert_eq!(one.len(), ws.len());
+        for (w, g) in ws.iter().zip(&one) {
+            let h = receptance_harmonics(&t, *w, 40.0, m, &opts).unwrap();
+            assert_eq!(g.len(), 2 * m + 1);
+            // each within the tolerance of the truth
+            assert!(max_rel(g, &h, m) <= 2.0 * HARMONICS_ACTUAL_REL, "{w}");
+        }
+        // errors: as the single-frequency call, the first failing frequency
+        assert!(receptance_harmonics_grid(&t, &[1.0, f64::NAN], 40.0, m, &opts).is_err());
+        assert!(receptance_harmonics_grid(&t, &ws, 40.0, MAX_HARMONICS + 1, &opts).is_err());
+        assert_eq!(
+            receptance_harmonics_grid(&t, &[], 40.0, m, &opts).unwrap(),
+            Vec::<Vec<Complex64>>::new()
+        );
+    }
 
     /// The series and the closed form of `D(u, v)` agree where both are
     /// accurate (near the series radius the closed form loses about

@@ -57,7 +57,7 @@ pub mod harmonics;
 mod quadrature;
 mod transfer;
 
-pub use harmonics::HarmonicsOptions;
+pub use harmonics::{receptance_harmonics, receptance_harmonics_grid, HarmonicsOptions};
 
 const I: Complex64 = Complex64::new(0.0, 1.0);
 const ONE: Complex64 = Complex64::new(1.0, 0.0);

@@ -12,14 +12,47 @@ use num_complex::Complex64;
 
 use crate::error::NumericalError;
 
-use crate::math::quad::{WG, WGK, XGK};
+/// A Gauss-Kronrod pair on `[-1, 1]`: the non-negative Kronrod nodes
+/// `xgk` (descending, the last 0), their weights `wgk`, and the Gauss
+/// weights `wg` of the nodes `xgk[1], xgk[3], ...` (the centre included).
+pub(crate) struct Rule {
+    xgk: &'static [f64],
+    wgk: &'static [f64],
+    wg: &'static [f64],
+}
+
+impl Rule {
+    /// Integrand evaluations of one application.
+    pub(crate) fn points(&self) -> usize {
+        2 * self.xgk.len() - 1
+    }
+}
+
+/// Gauss-Kronrod 7/15 ([`crate::math::quad`]).
+pub(crate) const GK15: Rule = Rule {
+    xgk: &crate::math::quad::XGK,
+    wgk: &crate::math::quad::WGK,
+    wg: &crate::math::quad::WG,
+};
 
 /// Kind of a piece: plain interval, right tail, left tail (mapped).
-#[derive(Clone, Copy, PartialEq)]
-enum Kind {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Kind {
     Plain,
     Right,
     Left,
+}
+
+impl Kind {
+    /// The abscissa and the Jacobian at the piece variable `s`.
+    #[inline]
+    fn map(self, s: f64, (lo, hi): (f64, f64)) -> (f64, f64) {
+        match self {
+            Kind::Plain => (s, 1.0),
+            Kind::Right => (hi + s / (1.0 - s), 1.0 / ((1.0 - s) * (1.0 - s))),
+            Kind::Left => (lo - s / (1.0 - s), 1.0 / ((1.0 - s) * (1.0 - s))),
+        }
+    }
 }
 
 struct Piece {
@@ -37,94 +70,161 @@ pub(crate) struct VecIntegral {
     pub evaluations: usize,
 }
 
-/// Integrates the `n`-vector function `f(x, out)` over the real line split
-/// at `breaks` (sorted, finite), the two tails mapped by
-/// `x = b +- s / (1 - s)`.
-pub(crate) fn integrate_vec<F: FnMut(f64, &mut [Complex64])>(
+/// The pieces `(a, b, kind)` of a partition of the real line.
+pub(crate) type Partition = Vec<(f64, f64, Kind)>;
+
+/// The starting partition of the real line for the sorted break points
+/// `breaks`: the intervals between them and the two mapped tails.
+pub(crate) fn partition(breaks: &[f64]) -> Partition {
+    let mut out: Partition = breaks
+        .windows(2)
+        .map(|w| (w[0], w[1], Kind::Plain))
+        .collect();
+    out.push((0.0, 1.0, Kind::Right));
+    out.push((0.0, 1.0, Kind::Left));
+    out
+}
+
+/// Splits the plain piece of `part` that has `x` strictly inside at `x`
+/// (no change if `x` is a piece end or outside the plain pieces).
+pub(crate) fn split_at(part: &mut Partition, x: f64) {
+    if let Some(i) = part
+        .iter()
+        .position(|&(a, b, kind)| kind == Kind::Plain && a < x && x < b)
+    {
+        let (a, b, kind) = part[i];
+        part[i] = (a, x, kind);
+        part.insert(i + 1, (x, b, kind));
+    }
+}
+
+/// One Gauss-Kronrod rule on a piece; `buf`, `g` are scratch of length
+/// `n`.
+fn rule<F: FnMut(f64, &mut [Complex64])>(
+    table: &Rule,
+    f: &mut F,
+    ends: (f64, f64),
+    (a, b, kind): (f64, f64, Kind),
+    buf: &mut [Complex64],
+    g: &mut [Complex64],
+) -> Result<Piece, NumericalError> {
+    let n = buf.len();
+    let c = 0.5 * (a + b);
+    let h = 0.5 * (b - a);
+    let mut k = vec![Complex64::new(0.0, 0.0); n];
+    g.fill(Complex64::new(0.0, 0.0));
+    let last = table.xgk.len() - 1;
+    for i in 0..=last {
+        let pts: &[f64] = if i == last {
+            &[c]
+        } else {
+            &[c - h * table.xgk[i], c + h * table.xgk[i]]
+        };
+        for &s in pts {
+            let (x, jac) = kind.map(s, ends);
+            f(x, buf);
+            let wk = table.wgk[i] * jac;
+            for p in 0..n {
+                k[p] += wk * buf[p];
+            }
+            if i % 2 == 1 {
+                let wg = table.wg[i / 2] * jac;
+                for p in 0..n {
+                    g[p] += wg * buf[p];
+                }
+            }
+        }
+    }
+    let mut err2: f64 = 0.0;
+    let mut finite = true;
+    for p in 0..n {
+        // a non-finite value anywhere makes its sum non-finite
+        finite &= k[p].re.is_finite()
+            && k[p].im.is_finite()
+            && g[p].re.is_finite()
+            && g[p].im.is_finite();
+        err2 = err2.max((k[p] - g[p]).norm_sqr());
+        k[p] *= h;
+    }
+    if !finite {
+        let map = |s: f64| kind.map(s, ends).0;
+        return Err(NumericalError::NonFinite {
+            what: "Gauss-Kronrod quadrature (harmonics)",
+            detail: format!("integrand between k = {:e} and {:e} 1/m", map(a), map(b)),
+        });
+    }
+    Ok(Piece {
+        a,
+        b,
+        kind,
+        value: k,
+        error: err2.sqrt() * h.abs(),
+    })
+}
+
+/// Integrates the `n`-vector function `f(x, out)` over the real line,
+/// starting from the partition `start` (which must cover it: pieces from
+/// `ends.0` to `ends.1` and the two tails mapped by
+/// `x = ends.1 + s / (1 - s)`, `x = ends.0 - s / (1 - s)`, `0 < s < 1`),
+/// bisecting the piece of largest error until the summed error is below
+/// `max(abs_tol, rel_tol max_p |I_p|)`; also returns the final partition.
+pub(crate) fn integrate_pieces<F: FnMut(f64, &mut [Complex64])>(
+    table: &Rule,
     mut f: F,
     n: usize,
-    breaks: &[f64],
+    ends: (f64, f64),
+    start: &[(f64, f64, Kind)],
     rel_tol: f64,
     abs_tol: f64,
     max_evaluations: usize,
-) -> Result<VecIntegral, NumericalError> {
-    let lo = breaks[0];
-    let hi = breaks[breaks.len() - 1];
+) -> Result<(VecIntegral, Partition), NumericalError> {
     let mut buf = vec![Complex64::new(0.0, 0.0); n];
+    let mut g = vec![Complex64::new(0.0, 0.0); n];
     let mut evals = 0usize;
-    let mut rule =
-        |a: f64, b: f64, kind: Kind, evals: &mut usize| -> Result<Piece, NumericalError> {
-            *evals += 15;
-            let c = 0.5 * (a + b);
-            let h = 0.5 * (b - a);
-            let mut k = vec![Complex64::new(0.0, 0.0); n];
-            let mut g = vec![Complex64::new(0.0, 0.0); n];
-            for i in 0..8 {
-                let pts: &[f64] = if i == 7 {
-                    &[c]
-                } else {
-                    &[c - h * XGK[i], c + h * XGK[i]]
-                };
-                for &s in pts {
-                    let (x, jac) = match kind {
-                        Kind::Plain => (s, 1.0),
-                        Kind::Right => (hi + s / (1.0 - s), 1.0 / ((1.0 - s) * (1.0 - s))),
-                        Kind::Left => (lo - s / (1.0 - s), 1.0 / ((1.0 - s) * (1.0 - s))),
-                    };
-                    f(x, &mut buf);
-                    for p in 0..n {
-                        let v = buf[p] * jac;
-                        if !(v.re.is_finite() && v.im.is_finite()) {
-                            return Err(NumericalError::NonFinite {
-                                what: "Gauss-Kronrod quadrature (harmonics)",
-                                detail: format!("integrand near k = {x:e} 1/m"),
-                            });
-                        }
-                        k[p] += WGK[i] * v;
-                        if i % 2 == 1 {
-                            g[p] += WG[i / 2] * v;
-                        }
-                    }
-                }
-            }
-            let mut err: f64 = 0.0;
-            for p in 0..n {
-                err = err.max(((k[p] - g[p]) * h).norm());
-                k[p] *= h;
-            }
-            Ok(Piece {
-                a,
-                b,
-                kind,
-                value: k,
-                error: err,
-            })
-        };
-    let mut pieces = Vec::new();
-    for w in breaks.windows(2) {
-        pieces.push(rule(w[0], w[1], Kind::Plain, &mut evals)?);
+    let mut pieces = Vec::with_capacity(start.len() + 64);
+    for &piece in start {
+        pieces.push(rule(table, &mut f, ends, piece, &mut buf, &mut g)?);
+        evals += table.points();
     }
-    pieces.push(rule(0.0, 1.0, Kind::Right, &mut evals)?);
-    pieces.push(rule(0.0, 1.0, Kind::Left, &mut evals)?);
-    loop {
+    // running sums, updated per split; recomputed in piece order before
+    // accepting (no drift in the returned value)
+    let exact = |pieces: &[Piece]| {
         let mut total = vec![Complex64::new(0.0, 0.0); n];
         let mut err = 0.0;
-        for p in &pieces {
+        for p in pieces {
             for (t, v) in total.iter_mut().zip(&p.value) {
                 *t += v;
             }
             err += p.error;
         }
-        let scale = total.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        (total, err)
+    };
+    let (mut total, mut err) = exact(&pieces);
+    loop {
+        let scale = total
+            .iter()
+            .map(|v| v.norm_sqr())
+            .fold(0.0, f64::max)
+            .sqrt();
         let tol = abs_tol.max(rel_tol * scale);
         if err <= tol {
-            return Ok(VecIntegral {
-                value: total,
-                error: err,
-                evaluations: evals,
-            });
+            let (t, e) = exact(&pieces);
+            let scale = t.iter().map(|v| v.norm_sqr()).fold(0.0, f64::max).sqrt();
+            if e <= abs_tol.max(rel_tol * scale) {
+                let partition = pieces.iter().map(|p| (p.a, p.b, p.kind)).collect();
+                return Ok((
+                    VecIntegral {
+                        value: t,
+                        error: e,
+                        evaluations: evals,
+                    },
+                    partition,
+                ));
+            }
+            (total, err) = (t, e);
+            continue;
         }
-        if evals + 30 > max_evaluations {
+        if evals + 2 * table.points() > max_evaluations {
             return Err(NumericalError::NoConvergence {
                 what: "Gauss-Kronrod quadrature (harmonics)",
                 detail: format!(
@@ -146,7 +246,14 @@ pub(crate) fn integrate_vec<F: FnMut(f64, &mut [Complex64])>(
                 detail: format!("interval [{:e}, {:e}] cannot be split further", p.a, p.b),
             });
         }
-        pieces.push(rule(p.a, m, p.kind, &mut evals)?);
-        pieces.push(rule(m, p.b, p.kind, &mut evals)?);
+        let left = rule(table, &mut f, ends, (p.a, m, p.kind), &mut buf, &mut g)?;
+        let right = rule(table, &mut f, ends, (m, p.b, p.kind), &mut buf, &mut g)?;
+        evals += 2 * table.points();
+        for q in 0..n {
+            total[q] += left.value[q] + right.value[q] - p.value[q];
+        }
+        err += left.error + right.error - p.error;
+        pieces.push(left);
+        pieces.push(right);
     }
 }
