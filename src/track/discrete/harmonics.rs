@@ -22,6 +22,15 @@
 //! (the Timoshenko integrand decays only like `k^-2`). Adaptive
 //! Gauss-Kronrod 7/15, all harmonics from the same evaluations, to the
 //! relative tolerance [`HarmonicsOptions::rel_tol`] of `max_p |alpha_p|`.
+//!
+//! Cost: everything in the integrand that depends on `w` alone (the rail
+//! flexibility's polynomials, the two free waves, their `e^{-i k_j L}`, the
+//! support stiffness) is computed once per evaluation point at `V > 0` and
+//! once per call at `V = 0`; the lattice sum then needs one cosine and the
+//! harmonics one quotient each. [`receptance_harmonics_grid`] computes a
+//! frequency grid in parallel blocks, each frequency of a block after the
+//! first starting from the first one's converged partition (it skips the
+//! coarse levels of the bisection).
 
 // Index loops over small fixed-size matrices read as the formulas they code.
 #![allow(clippy::needless_range_loop)]
@@ -511,12 +520,12 @@ fn harmonics_from(
         let den = num + ks * h0 / l;
         let rden = cdiv(Complex64::new(inv2pi, 0.0), den);
         let common = -ks * h0 / l * rden;
+        // p = -M..M: the shifted wavenumbers k - p g
         for (i, o) in out.iter_mut().enumerate() {
-            let p = i as i64 - m as i64;
-            *o = if p == 0 {
+            *o = if i == m {
                 h0 * num * rden
             } else {
-                common * flex.at(k - p as f64 * g)
+                common * flex.at(k - (i as f64 - m as f64) * g)
             };
         }
     };
