@@ -3,7 +3,9 @@
 //! breakpoints and mapped infinite tails; the vector form of
 //! [`crate::math::quad::integrate`]. The error of a piece is the largest
 //! component error `|K15 - G7|`; the total must fall below
-//! `max(abs_tol, rel_tol max_p |I_p|)`.
+//! `max(abs_tol, rel_tol max_p |I_p|)`. The integration starts from a
+//! [`Partition`] (the break points' one, or the converged partition of a
+//! neighbouring integrand: a warm start) and returns the converged one.
 
 // Index loops over small fixed-size matrices read as the formulas they code.
 #![allow(clippy::needless_range_loop)]
