@@ -39,7 +39,7 @@ use std::f64::consts::PI;
 
 use num_complex::Complex64;
 
-use super::quadrature::{integrate_pieces, partition, split_at, Partition, GK15};
+use super::quadrature::{integrate_pieces, partition, split_at, Partition};
 use super::{names, DiscreteTrack};
 use crate::error::{Error, ParameterError};
 use crate::track::check_velocity_below;
@@ -530,7 +530,6 @@ fn harmonics_from(
         }
     };
     let (r, part) = integrate_pieces(
-        &GK15,
         integrand,
         n,
         ends,

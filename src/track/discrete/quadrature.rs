@@ -17,7 +17,7 @@ use crate::error::NumericalError;
 /// A Gauss-Kronrod pair on `[-1, 1]`: the non-negative Kronrod nodes
 /// `xgk` (descending, the last 0), their weights `wgk`, and the Gauss
 /// weights `wg` of the nodes `xgk[1], xgk[3], ...` (the centre included).
-pub(crate) struct Rule {
+struct Rule {
     xgk: &'static [f64],
     wgk: &'static [f64],
     wg: &'static [f64],
@@ -25,13 +25,13 @@ pub(crate) struct Rule {
 
 impl Rule {
     /// Integrand evaluations of one application.
-    pub(crate) fn points(&self) -> usize {
+    fn points(&self) -> usize {
         2 * self.xgk.len() - 1
     }
 }
 
 /// Gauss-Kronrod 7/15 ([`crate::math::quad`]).
-pub(crate) const GK15: Rule = Rule {
+const GK15: Rule = Rule {
     xgk: &crate::math::quad::XGK,
     wgk: &crate::math::quad::WGK,
     wg: &crate::math::quad::WG,
@@ -171,7 +171,6 @@ fn rule<F: FnMut(f64, &mut [Complex64])>(
 /// bisecting the piece of largest error until the summed error is below
 /// `max(abs_tol, rel_tol max_p |I_p|)`; also returns the final partition.
 pub(crate) fn integrate_pieces<F: FnMut(f64, &mut [Complex64])>(
-    table: &Rule,
     mut f: F,
     n: usize,
     ends: (f64, f64),
@@ -180,6 +179,7 @@ pub(crate) fn integrate_pieces<F: FnMut(f64, &mut [Complex64])>(
     abs_tol: f64,
     max_evaluations: usize,
 ) -> Result<(VecIntegral, Partition), NumericalError> {
+    let table = &GK15;
     let mut buf = vec![Complex64::new(0.0, 0.0); n];
     let mut g = vec![Complex64::new(0.0, 0.0); n];
     let mut evals = 0usize;
