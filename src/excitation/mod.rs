@@ -14,9 +14,29 @@
 //! - [`HarmonicCorrugation`]: `r(x) = a sin(2 pi x / lambda)`, the paper's
 //!   short-pitch corrugation (periodic, one spectral line);
 //! - [`CosineBump`]: a single cosine bump (`depth > 0`) or dip
-//!   (`depth < 0`) of given length, a non-periodic excitation.
+//!   (`depth < 0`) of given length, a non-periodic excitation;
+//! - [`harmonics::Harmonics`]: a sum of sines;
+//! - [`profile::Profile`]: a measured profile (linear interpolation,
+//!   periodic or a single pass with lead-in);
+//! - [`spectrum::RandomProfile`]: a random-phase realisation of a
+//!   1/3-octave band spectrum ([`spectrum::BandSpectrum`]);
+//! - [`defects::WheelFlat`], [`defects::DippedJoint`]: discrete defects;
+//! - [`contact_filter::ContactFilter`]: the contact filter applied to a
+//!   profile or a spectrum.
 
 use num_complex::Complex64;
+
+pub mod contact_filter;
+pub mod defects;
+pub mod harmonics;
+pub mod profile;
+pub mod spectrum;
+
+pub use contact_filter::ContactFilter;
+pub use defects::{DippedJoint, WheelFlat};
+pub use harmonics::{Harmonic, Harmonics};
+pub use profile::{Profile, ProfileMode};
+pub use spectrum::{BandSpectrum, RandomProfile};
 
 use crate::error::{fmt_value, positive, ParameterError};
 
