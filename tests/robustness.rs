@@ -125,6 +125,15 @@ fn every_parameter_refuses_every_bad_value_with_its_typed_error() {
         };
         for body in bodies {
             for (value, want) in bad {
+                // a key whose range reaches below 0 (a level offset, a dip
+                // height) accepts every finite value of its range
+                if spec.min < 0.0 && value.is_finite() && value >= spec.min && value <= spec.max {
+                    let text = common::config_text_with(spec.path, body, value);
+                    Config::from_toml_str(&text, "case.toml")
+                        .unwrap_or_else(|e| panic!("{} = {value} refused: {e}", spec.path));
+                    tried += 1;
+                    continue;
+                }
                 // a key whose range starts at 0 (zero means "absent": no
                 // rail damping, no slab bending stiffness) accepts 0 and tiny
                 // values and calls a negative one out of range
@@ -505,6 +514,8 @@ proptest! {
             2 => spec.max * (1.0 + u) * 10f64.powf(e.abs() / 10.0),
             _ => [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][(u * 3.0) as usize % 3],
         };
+        // a key whose range reaches below 0 accepts the values of its range
+        prop_assume!(!(spec.min < 0.0 && value >= spec.min && value <= spec.max));
         let body = spec.path.starts_with("wheelset.bodies.").then_some(((u * 6.0) as usize).min(5));
         let text = common::config_text_with(spec.path, body, value);
         let err = Config::from_toml_str(&text, "p.toml").unwrap_err();

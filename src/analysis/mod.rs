@@ -18,6 +18,7 @@
 use num_complex::Complex64;
 use serde::Serialize;
 
+pub mod bands;
 mod monitor;
 
 pub use monitor::SteadyMonitor;

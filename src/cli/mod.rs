@@ -8,6 +8,7 @@ mod map;
 mod merge;
 mod models;
 mod run;
+mod spectrum;
 mod study;
 mod sweep;
 mod track;
@@ -170,10 +171,29 @@ enum Command {
         velocity: Option<String>,
         #[command(flatten)]
         case: run::CaseFlags,
+        #[command(flatten)]
+        excitation: spectrum::ExcitationFlags,
         /// Write time_history.csv and summary.json into this directory.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// Print the summary as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// 1/3-octave band spectra of a random roughness profile: contact force and wheel and rail velocity, time domain against the linear frequency domain.
+    Spectrum {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Velocity, m/s.
+        #[arg(long, value_name = "V", allow_hyphen_values = true)]
+        velocity: String,
+        #[command(flatten)]
+        excitation: spectrum::ExcitationFlags,
+        /// Write summary.json, time_history.csv and the bar charts into this directory.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Print JSON on stdout.
         #[arg(long)]
         json: bool,
     },
@@ -407,9 +427,21 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             config,
             velocity,
             case,
+            excitation,
             out,
             json,
-        } => run::run_command(load_config(&config)?, velocity, &case, out, json),
+        } => {
+            let mut cfg = load_config(&config)?;
+            excitation.apply(&mut cfg)?;
+            run::run_command(cfg, velocity, &case, out, json)
+        }
+        Command::Spectrum {
+            config,
+            velocity,
+            excitation,
+            out,
+            json,
+        } => spectrum::spectrum_command(load_config(&config)?, &velocity, &excitation, out, json),
         Command::Validate {
             config,
             out,

@@ -119,6 +119,9 @@ pub fn run_command(
             parse_as_key("--velocity", v, "excitation.velocity_m_per_s")?;
         given.push("--velocity");
     }
+    if cfg.excitation.kind != wheelrail::config::ExcitationKind::Harmonic {
+        return super::spectrum::run_other_kind(cfg, out, as_json, &given);
+    }
     let system = System::from_config(&cfg)?;
     let settings = RunSettings::from_config(&cfg);
     let result = run(&system, &settings).map_err(|e| name_flag(e, &given))?;

@@ -32,7 +32,7 @@ pub struct ParameterSpec {
     pub unit: &'static str,
     /// Smallest accepted value: > 0 (zero and negative values refused), or
     /// exactly 0 for a key where zero means "absent" (e.g. no rail damping);
-    /// negative values are refused for every key.
+    /// negative values are refused unless `min` is negative (a level offset, a dip).
     pub min: f64,
     /// Largest accepted value.
     pub max: f64,
@@ -163,6 +163,8 @@ pub enum Shape {
     Table(&'static SectionSpec),
     /// A list of sections: an array of tables `[[path]]`.
     List(&'static SectionSpec),
+    /// `String`: a text (a file name or a built-in name), always present.
+    Text,
 }
 
 /// One declared key.
@@ -431,7 +433,7 @@ pub trait KeyValue {
 
 fn check_number(x: f64, key: &KeySpec, prefix: &str) -> Result<(), ParameterError> {
     if let Doc::Number { unit, min, max, .. } = key.doc {
-        if !(x.is_finite() && (x > 0.0 || min == 0.0) && x >= min && x <= max) {
+        if !(x.is_finite() && (x > 0.0 || min <= 0.0) && x >= min && x <= max) {
             crate::config::check_range(&key_path(prefix, key.name), x, unit, min, max)?;
         }
     }
@@ -476,6 +478,24 @@ impl KeyValue for Option<f64> {
 
     fn is_unset(&self) -> bool {
         self.is_none()
+    }
+}
+
+impl KeyValue for String {
+    const SHAPE: Shape = Shape::Text;
+
+    fn check(&self, key: &KeySpec, prefix: &str) -> Result<(), ParameterError> {
+        if self.is_empty() {
+            return Err(ParameterError::Missing {
+                parameter: key_path(prefix, key.name),
+                reason: "an empty text".into(),
+            });
+        }
+        Ok(())
+    }
+
+    fn write(&self, key: &KeySpec, _path: &str, w: &mut TomlWriter) {
+        w.key_value(key, &toml::Value::String(self.clone()).to_string());
     }
 }
 

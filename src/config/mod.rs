@@ -69,6 +69,7 @@
 
 mod build;
 pub mod declare;
+mod excitation;
 pub mod presets;
 pub mod schema;
 mod track;
@@ -76,6 +77,7 @@ mod wheelset;
 
 pub use crate::time_domain::Engine;
 pub use build::{keyed, keyed_parameter, PHYSICS_KEYS};
+pub use excitation::*;
 pub use track::*;
 
 use std::sync::LazyLock;
@@ -276,36 +278,6 @@ impl ContactParams {
 
 /// The key of the Hertz constant in `[contact]` (the file rule reads it).
 const HERTZ_CONSTANT_KEY: &str = "hertz_constant_n_per_m1_5";
-
-section! {
-    /// `[excitation]`: sinusoidal corrugation `r(x) = a sin(2 pi x / lambda)`
-    /// and the running speed of a single run (docs/model.md §7).
-    pub struct ExcitationParams in "excitation",
-        about "short-pitch corrugation r(x) = a sin(2 pi x / lambda), height of the rail surface, positive up" {
-        /// Corrugation amplitude `a`, m.
-        amplitude_m: f64 = 30e-6 => number("m", 1e-9, 1e-2,
-            "corrugation amplitude a in r(x) = a sin(2 pi x / lambda) (half the peak-to-peak height)",
-            "paper: 30 um"),
-        /// Corrugation wavelength `lambda`, m.
-        wavelength_m: f64 = 0.08 => number("m", 1e-3, 10.0,
-            "corrugation wavelength lambda",
-            "paper: 80 mm"),
-        /// Running speed `V` of a single run, m/s.
-        velocity_m_per_s: f64 = 84.0 => number("m/s", 0.1, 1e3,
-            "running speed V of a single run (`wheelrail run`)",
-            "paper: 84 m/s, the critical velocity"),
-    }
-}
-
-impl ExcitationParams {
-    /// Checks every key against its range.
-    ///
-    /// # Errors
-    /// The first [`ParameterError`] found.
-    pub fn validate(&self) -> Result<(), ParameterError> {
-        self.check_values(Self::SPEC.name)
-    }
-}
 
 choice! {
     /// The part a rigid body plays on the wheelset.
@@ -598,6 +570,7 @@ impl Config {
         self.contact.check_either_or()?;
         self.wheelset.check_layout()?;
         self.study.check_sweep()?;
+        self.excitation.validate()?;
         Ok(())
     }
 

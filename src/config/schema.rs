@@ -150,7 +150,7 @@ impl Walk<'_> {
                         }
                     }
                 }
-                Shape::Number | Shape::Optional | Shape::Choice => {}
+                Shape::Number | Shape::Optional | Shape::Choice | Shape::Text => {}
             }
         }
     }
@@ -255,9 +255,9 @@ mod tests {
             assert_eq!(k.path, expected_path);
             match (k.shape, k.doc) {
                 (Shape::Number | Shape::Optional, Doc::Number { min, max, .. }) => {
-                    assert!(min >= 0.0 && min < max, "{}", k.path);
+                    assert!(min < max, "{}", k.path);
                 }
-                (Shape::Choice | Shape::List(_), Doc::Comment(c)) => {
+                (Shape::Choice | Shape::List(_) | Shape::Text, Doc::Comment(c)) => {
                     assert!(!c.is_empty(), "{}", k.path)
                 }
                 (Shape::Table(_), Doc::Table) => {}

@@ -1,6 +1,7 @@
 //! The validation report: `report.md`, a self-contained `report.html` (SVG
 //! plots inline), `summary.json`, and the plots as SVG files.
 
+pub mod excitation;
 pub mod plot;
 pub mod track;
 

@@ -26,6 +26,7 @@
 //!   displacement is one FFT convolution of the known force and
 //!   `z_w = z_r + delta - delta_0 - r`), the analysis and the summary.
 
+pub mod excited;
 pub mod march;
 pub mod periodic;
 pub mod run;

@@ -96,7 +96,18 @@ pub fn config_text_with(path: &str, body: Option<usize>, value: f64) -> String {
         }
     }
     let v = toml::Value::Float(value);
-    if parts.len() == 3 {
+    if parts.len() == 3 && parts[0] == "excitation" {
+        // a key of a list item of the excitation (one harmonic of a sum)
+        let sec = table["excitation"].as_table_mut().unwrap();
+        sec.insert("kind".into(), toml::Value::String(parts[1].into()));
+        let mut item: toml::Table =
+            toml::from_str("amplitude_m = 1e-6\nwavelength_m = 0.08\nphase_rad = 0.0\n").unwrap();
+        item.insert(parts[2].into(), v);
+        sec.insert(
+            parts[1].into(),
+            toml::Value::Array(vec![toml::Value::Table(item)]),
+        );
+    } else if parts.len() == 3 {
         let bodies = table["wheelset"]["bodies"].as_array().unwrap().clone();
         let mut bodies = bodies;
         let i = body.unwrap_or(0);

@@ -1,0 +1,289 @@
+//! 1/3-octave band spectra of a record and the frequency-domain band
+//! prediction (docs/model.md §12).
+//!
+//! **Time domain.** A record `y_0 .. y_{N-1}` (step `dt`, its mean removed)
+//! is analysed as one rectangular window of length `T = N dt` (no
+//! averaging over segments: a realisation of a random-phase spectrum run
+//! over exactly one period has its lines on the FFT bins, so the window
+//! neither leaks nor needs a taper). The band mean square is the sum of the
+//! one-sided periodogram `2 |Y_n|^2 / N^2` over the bins `f_n = n / T` with
+//! `f_lo <= f_n < f_hi`, the band edges `f_c 10^(-+1/20)` (base-10
+//! 1/3-octave bands, IEC 61260-1, [`crate::math::bands`]). A velocity band
+//! is the displacement band weighted by `(2 pi f_n)^2` per bin (the
+//! derivative of the record's trigonometric interpolant). Levels:
+//! `10 lg(ms / ref^2)` dB, re 1 N for a force, re 1e-9 m/s for a velocity,
+//! re 1 um for a roughness.
+//!
+//! **Frequency domain.** The linear prediction of a force band is
+//! `integral over the band of S_f(k) |dQ/r(Omega = k V)|^2 dk`, `S_f` the
+//! roughness spectrum after the contact filter, `k = 2 pi f / V`; the
+//! integral is taken by the midpoint rule in `ln f` on
+//! [`FD_POINTS_PER_BAND`] points.
+
+use num_complex::Complex64;
+
+use crate::math::bands::third_octave_edges_hz;
+
+const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+
+/// Reference of force levels, N.
+pub const FORCE_REF_N: f64 = 1.0;
+/// Reference of velocity levels, m/s.
+pub const VELOCITY_REF_M_PER_S: f64 = 1e-9;
+/// Reference of roughness levels, m.
+pub const ROUGHNESS_REF_M: f64 = 1e-6;
+/// Midpoints per band of the frequency-domain integral: the force transfer
+/// is smooth on 0.1 % of a band (its sharpest peak, a wheelset mode of
+/// damping ratio 0.016, is 3 % of its frequency wide).
+pub const FD_POINTS_PER_BAND: usize = 256;
+/// The statement of the averaging, for outputs.
+pub const AVERAGING: &str = "one rectangular window over the analysis record (mean removed), one-sided periodogram summed over the bins f_lo <= f < f_hi of each base-10 1/3-octave band (edges f_c 10^(-+1/20)); no segment averaging";
+
+/// The one-sided periodogram of `y` (mean removed): `(f_n Hz, 2 |Y_n|^2 /
+/// N^2)` for `n = 1 .. N/2` (the Nyquist bin counted once).
+pub fn periodogram(y: &[f64], dt: f64) -> Vec<(f64, f64)> {
+    let n = y.len();
+    if n < 2 {
+        return Vec::new();
+    }
+    let mean = y.iter().sum::<f64>() / n as f64;
+    let mut x: Vec<f64> = y.iter().map(|v| v - mean).collect();
+    let mut planner = realfft::RealFftPlanner::<f64>::new();
+    let fwd = planner.plan_fft_forward(n);
+    let mut out = fwd.make_output_vec();
+    if fwd.process(&mut x, &mut out).is_err() {
+        return Vec::new();
+    }
+    let t = n as f64 * dt;
+    let scale = 1.0 / (n as f64 * n as f64);
+    out.iter()
+        .enumerate()
+        .skip(1)
+        .map(|(i, c)| {
+            let nyquist = n % 2 == 0 && i == n / 2;
+            let w = if nyquist { 1.0 } else { 2.0 };
+            (i as f64 / t, w * c.norm_sqr() * scale)
+        })
+        .collect()
+}
+
+/// Band mean squares of a periodogram `p` for the band centres `centres`
+/// (Hz), each bin weighted by `weight(f)`.
+pub fn band_mean_squares(
+    p: &[(f64, f64)],
+    centres: &[f64],
+    weight: impl Fn(f64) -> f64,
+) -> Vec<f64> {
+    centres
+        .iter()
+        .map(|&fc| {
+            let (lo, hi) = third_octave_edges_hz(fc);
+            p.iter()
+                .filter(|(f, _)| *f >= lo && *f < hi)
+                .map(|(f, v)| v * weight(*f))
+                .sum()
+        })
+        .collect()
+}
+
+/// `10 lg(ms / reference^2)`, dB (`-inf` for 0).
+pub fn level_db(mean_square: f64, reference: f64) -> f64 {
+    10.0 * (mean_square / (reference * reference)).log10()
+}
+
+/// The band levels of a time-domain run.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct TdBands {
+    /// Band centres, Hz.
+    pub band_centre_hz: Vec<f64>,
+    /// Roughness under the contact, dB re 1 um.
+    pub roughness_db: Vec<f64>,
+    /// Contact force, dB re 1 N.
+    pub force_db: Vec<f64>,
+    /// Wheel velocity at the contact, dB re 1e-9 m/s.
+    pub wheel_velocity_db: Vec<f64>,
+    /// Rail velocity at the contact, dB re 1e-9 m/s.
+    pub rail_velocity_db: Vec<f64>,
+}
+
+/// The band levels of the records `roughness` (m), `q` (N), `z_wheel`,
+/// `z_rail` (m), all of step `dt` (s), for the band centres `centres` (Hz).
+pub fn td_bands(
+    centres: &[f64],
+    dt: f64,
+    roughness: &[f64],
+    q: &[f64],
+    z_wheel: &[f64],
+    z_rail: &[f64],
+) -> TdBands {
+    let one = |_: f64| 1.0;
+    let vel = |f: f64| (TWO_PI * f).powi(2);
+    let lv = |ms: Vec<f64>, r: f64| ms.into_iter().map(|m| level_db(m, r)).collect();
+    TdBands {
+        band_centre_hz: centres.to_vec(),
+        roughness_db: lv(
+            band_mean_squares(&periodogram(roughness, dt), centres, one),
+            ROUGHNESS_REF_M,
+        ),
+        force_db: lv(
+            band_mean_squares(&periodogram(q, dt), centres, one),
+            FORCE_REF_N,
+        ),
+        wheel_velocity_db: lv(
+            band_mean_squares(&periodogram(z_wheel, dt), centres, vel),
+            VELOCITY_REF_M_PER_S,
+        ),
+        rail_velocity_db: lv(
+            band_mean_squares(&periodogram(z_rail, dt), centres, vel),
+            VELOCITY_REF_M_PER_S,
+        ),
+    }
+}
+
+/// The linear frequency-domain band prediction at one band.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FdBand {
+    /// Roughness mean square after the contact filter, m^2.
+    pub roughness_ms: f64,
+    /// Force mean square, N^2.
+    pub force_ms: f64,
+    /// Wheel velocity mean square, (m/s)^2.
+    pub wheel_velocity_ms: f64,
+    /// Rail velocity mean square, (m/s)^2.
+    pub rail_velocity_ms: f64,
+}
+
+/// The frequency-domain prediction of each band: `psd(k)` the filtered
+/// roughness spectrum (m^2/(rad/m)), `transfer(f)` the receptances at
+/// `f` Hz as `(dQ/r N/m, alpha_w m/N, alpha_r m/N)`, `v` the velocity
+/// (m/s). Wheel displacement `-alpha_w dQ`, rail `alpha_r dQ` (MODEL §5).
+///
+/// # Errors
+/// The first error of `transfer`.
+pub fn fd_bands<E>(
+    centres: &[f64],
+    v: f64,
+    psd: impl Fn(f64) -> f64,
+    mut transfer: impl FnMut(f64) -> Result<(Complex64, Complex64, Complex64), E>,
+) -> Result<Vec<FdBand>, E> {
+    let mut out = Vec::with_capacity(centres.len());
+    for &fc in centres {
+        let (lo, hi) = third_octave_edges_hz(fc);
+        let h = (hi / lo).ln() / FD_POINTS_PER_BAND as f64;
+        let mut b = FdBand {
+            roughness_ms: 0.0,
+            force_ms: 0.0,
+            wheel_velocity_ms: 0.0,
+            rail_velocity_ms: 0.0,
+        };
+        for i in 0..FD_POINTS_PER_BAND {
+            let f = lo * ((i as f64 + 0.5) * h).exp();
+            // dk = (2 pi / V) df = (2 pi f / V) d(ln f)
+            let k = TWO_PI * f / v;
+            let sk = psd(k) * k * h;
+            let (t, aw, ar) = transfer(f)?;
+            let w2 = (TWO_PI * f).powi(2);
+            b.roughness_ms += sk;
+            b.force_ms += sk * t.norm_sqr();
+            b.wheel_velocity_ms += sk * (aw * t).norm_sqr() * w2;
+            b.rail_velocity_ms += sk * (ar * t).norm_sqr() * w2;
+        }
+        out.push(b);
+    }
+    Ok(out)
+}
+
+/// [`fd_bands`] with the receptances of `system` at velocity `v` (m/s):
+/// `dQ/r` of the continuous track (docs/model.md §6; on a discrete track
+/// the moving `p = 0` harmonic of the rail receptance).
+///
+/// # Errors
+/// As [`crate::frequency::receptance_point`].
+pub fn fd_bands_of(
+    system: &crate::system::System,
+    centres: &[f64],
+    v: f64,
+    psd: impl Fn(f64) -> f64,
+) -> Result<Vec<FdBand>, crate::error::Error> {
+    fd_bands(centres, v, psd, |f| {
+        let p = crate::frequency::receptance_point(system, f, v)?;
+        Ok((p.force_per_roughness, p.wheel, p.rail))
+    })
+}
+
+/// A loss-of-contact interval, s: `(start, end)` of consecutive samples
+/// with `Q <= 0` (end one step past the last).
+pub fn loss_of_contact_intervals(q: &[f64], dt: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut start = None;
+    for (i, &x) in q.iter().enumerate() {
+        match (x <= 0.0, start) {
+            (true, None) => start = Some(i),
+            (false, Some(s)) => {
+                out.push((s as f64 * dt, i as f64 * dt));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(s) = start {
+        out.push((s as f64 * dt, q.len() as f64 * dt));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A sine on a bin: the periodogram is exact to rounding.
+    const BIN_TOL: f64 = 1e-12;
+
+    #[test]
+    fn a_sine_on_a_bin_is_its_mean_square_in_its_band() {
+        let (n, dt) = (4096, 1e-4);
+        let f0 = 100.0 / (n as f64 * dt) * 4.0; // bin 400: 976.6 Hz
+        let y: Vec<f64> = (0..n)
+            .map(|i| 3.0 * (TWO_PI * f0 * i as f64 * dt).sin() + 7.0)
+            .collect();
+        let c = crate::math::bands::third_octave_centres_hz(800.0, 1250.0);
+        let ms = band_mean_squares(&periodogram(&y, dt), &c, |_| 1.0);
+        let total: f64 = ms.iter().sum();
+        assert!((total / 4.5 - 1.0).abs() < BIN_TOL, "{ms:?}");
+        // velocity weighting: (2 pi f0)^2 a^2 / 2
+        let vs: f64 = band_mean_squares(&periodogram(&y, dt), &c, |f| (TWO_PI * f).powi(2))
+            .iter()
+            .sum();
+        assert!((vs / (4.5 * (TWO_PI * f0).powi(2)) - 1.0).abs() < BIN_TOL);
+        assert!((level_db(1e-12, ROUGHNESS_REF_M)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn intervals_of_lost_contact() {
+        let q = [1.0, 0.0, 0.0, 2.0, 0.0, 1.0, 0.0];
+        let iv = loss_of_contact_intervals(&q, 0.5);
+        assert_eq!(iv, vec![(0.5, 1.5), (2.0, 2.5), (3.0, 3.5)]);
+    }
+
+    #[test]
+    fn fd_band_of_a_flat_transfer_is_the_roughness_band() {
+        // S(k) = c / k: the band integral is c ln(10^0.1)
+        let c = crate::math::bands::third_octave_centres_hz(100.0, 100.0);
+        let b = fd_bands::<()>(
+            &c,
+            30.0,
+            |k| 1e-12 / k,
+            |_| {
+                Ok((
+                    Complex64::new(2.0, 0.0),
+                    Complex64::new(0.0, 0.0),
+                    Complex64::new(0.0, 0.0),
+                ))
+            },
+        )
+        .unwrap();
+        let want = 1e-12 * 0.1 * 10f64.ln();
+        assert!((b[0].roughness_ms / want - 1.0).abs() < 1e-9);
+        assert!((b[0].force_ms / (4.0 * want) - 1.0).abs() < 1e-9);
+    }
+}
