@@ -19,6 +19,7 @@ use num_complex::Complex64;
 use serde::Serialize;
 
 pub mod bands;
+pub mod impact;
 mod monitor;
 
 pub use monitor::SteadyMonitor;

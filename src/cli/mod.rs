@@ -4,6 +4,7 @@
 //! with a one-line message on stderr and nothing on stdout; 1 any other
 //! failure (numerical, I/O, a failed validation case).
 
+mod impact;
 mod map;
 mod merge;
 mod models;
@@ -177,6 +178,30 @@ enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
         /// Print the summary as JSON on stdout.
+        #[arg(long)]
+        json: bool,
+    },
+    /// A discrete defect (wheel flat, dipped joint, bump) swept over speed: peak force, P1 and P2, loss of contact, and the force history at one speed.
+    Impact {
+        /// Configuration file (may name only the keys it changes).
+        #[arg(long, value_name = "FILE")]
+        config: Option<PathBuf>,
+        /// Velocities FROM:TO:STEP, m/s.
+        #[arg(long, value_name = "V1:V2:DV", allow_hyphen_values = true)]
+        velocity: String,
+        /// Velocity of the force history, m/s (default: the middle of the sweep).
+        #[arg(
+            long = "history-velocity",
+            value_name = "V",
+            allow_hyphen_values = true
+        )]
+        history_velocity: Option<String>,
+        #[command(flatten)]
+        excitation: spectrum::ExcitationFlags,
+        /// Write summary.json, force_history.csv and the charts into this directory.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Print JSON on stdout.
         #[arg(long)]
         json: bool,
     },
@@ -435,6 +460,21 @@ fn run(cli: Cli) -> anyhow::Result<()> {
             excitation.apply(&mut cfg)?;
             run::run_command(cfg, velocity, &case, out, json)
         }
+        Command::Impact {
+            config,
+            velocity,
+            history_velocity,
+            excitation,
+            out,
+            json,
+        } => impact::impact_command(
+            load_config(&config)?,
+            &velocity,
+            history_velocity,
+            &excitation,
+            out,
+            json,
+        ),
         Command::Spectrum {
             config,
             velocity,
