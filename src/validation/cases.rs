@@ -24,6 +24,7 @@ use crate::track::{min_phase_velocity, residues, Track, WinklerBeam};
 use crate::wheelset::Wheelset;
 
 mod periodic;
+mod excitation;
 mod track;
 
 pub(super) use periodic::compute as periodic_compute;
@@ -162,6 +163,34 @@ pub const EVALUATORS: &[Evaluator] = &[
         "periodic_sidebands_ballasted",
         periodic::periodic_sidebands_ballasted,
     ),
+    ev("spectrum_fd_td_bands", excitation::spectrum_fd_td_bands),
+    ev(
+        "spectrum_full_level_distance",
+        excitation::spectrum_full_level_distance,
+    ),
+    ev(
+        "realisation_band_levels",
+        excitation::realisation_band_levels,
+    ),
+    ev(
+        "realisation_mean_square",
+        excitation::realisation_mean_square,
+    ),
+    ev("cnossos_filter_tables", excitation::cnossos_filter_tables),
+    ev(
+        "filters_long_wavelength",
+        excitation::filters_long_wavelength,
+    ),
+    ev(
+        "dipped_joint_p2_jenkins",
+        excitation::dipped_joint_p2_jenkins,
+    ),
+    ev("wheel_flat_peak_speed", excitation::wheel_flat_peak_speed),
+    ev(
+        "wheel_flat_loss_of_contact_speed",
+        excitation::wheel_flat_loss_of_contact_speed,
+    ),
+    ev("bump_one_dof", excitation::bump_one_dof),
     ev("wheelset_fe_vs_tmm", wheelset_fe_vs_tmm),
     ev("wheelset_mass", wheelset_mass),
     ev("hertz_constant", hertz_constant_elliptic),
