@@ -4,7 +4,7 @@
 //! bad-input messages.
 
 use wheelrail::config::{Config, ExcitationKind};
-use wheelrail::excitation::Excitation;
+
 use wheelrail::validation::{expand, registry, run_cases, Context};
 
 fn excitation_cases(quick: bool) {

@@ -60,7 +60,7 @@ pub fn periodogram(y: &[f64], dt: f64) -> Vec<(f64, f64)> {
         .enumerate()
         .skip(1)
         .map(|(i, c)| {
-            let nyquist = n % 2 == 0 && i == n / 2;
+            let nyquist = n.is_multiple_of(2) && i == n / 2;
             let w = if nyquist { 1.0 } else { 2.0 };
             (i as f64 / t, w * c.norm_sqr() * scale)
         })

@@ -72,6 +72,9 @@ pub fn jenkins_p2(q0: f64, m_u: f64, two_alpha: f64, v: f64, m_t: f64, k_t: f64,
 mod tests {
     use super::*;
 
+    /// The example's value is given to 4 digits.
+    const JENKINS_EXAMPLE_TOL: f64 = 2e-4;
+
     #[test]
     fn peaks_in_their_windows() {
         let dt = 1e-4;
@@ -85,5 +88,8 @@ mod tests {
         // the formula: no damping, no track mass: Q0 + 2 alpha V sqrt(K M)
         let j = jenkins_p2(70e3, 500.0, 0.01, 30.0, 0.0, 1e8, 0.0);
         assert!((j - (70e3 + 0.3 * (1e8f64 * 500.0).sqrt())).abs() < 1e-6);
+        // docs/verification.md §8: the worked example gives 370.5 kN
+        let p2 = jenkins_p2(83.4e3, 750.0, 0.02, 200.0 / 3.6, 245.0, 150e6, 55.4e3);
+        assert!((p2 / 370.5e3 - 1.0).abs() < JENKINS_EXAMPLE_TOL, "{p2}");
     }
 }

@@ -80,7 +80,7 @@ section! {
         wavelength_m: f64 => number("m", 1e-3, 10.0,
             "wavelength of one harmonic", "none (required)"),
         /// Phase, rad.
-        phase_rad: f64 => number("rad", 0.0, 6.2832,
+        phase_rad: f64 => number("rad", 0.0, std::f64::consts::TAU,
             "phase of one harmonic, r = a sin(2 pi x / lambda + phase)", "none (required)"),
     }
 }
@@ -270,23 +270,23 @@ impl ExcitationParams {
         integer("seed", self.seed)?;
         integer("revolutions", self.revolutions)?;
         match self.kind {
-            ExcitationKind::WheelFlat => {
-                if self.flat_depth_m.is_some() == self.flat_length_m.is_some() {
-                    return Err(ParameterError::Inconsistent {
-                        parameter: "excitation.flat_depth_m".into(),
-                        reason: "a wheel flat needs exactly one of flat_depth_m and flat_length_m"
-                            .into(),
-                    });
-                }
+            ExcitationKind::WheelFlat
+                if self.flat_depth_m.is_some() == self.flat_length_m.is_some() =>
+            {
+                return Err(ParameterError::Inconsistent {
+                    parameter: "excitation.flat_depth_m".into(),
+                    reason: "a wheel flat needs exactly one of flat_depth_m and flat_length_m"
+                        .into(),
+                });
             }
-            ExcitationKind::DippedJoint => {
-                if self.dip_angle_rad.is_some() == self.dip_depth_m.is_some() {
-                    return Err(ParameterError::Inconsistent {
-                        parameter: "excitation.dip_angle_rad".into(),
-                        reason: "a dipped joint needs exactly one of dip_angle_rad and dip_depth_m"
-                            .into(),
-                    });
-                }
+            ExcitationKind::DippedJoint
+                if self.dip_angle_rad.is_some() == self.dip_depth_m.is_some() =>
+            {
+                return Err(ParameterError::Inconsistent {
+                    parameter: "excitation.dip_angle_rad".into(),
+                    reason: "a dipped joint needs exactly one of dip_angle_rad and dip_depth_m"
+                        .into(),
+                });
             }
             ExcitationKind::Harmonics if self.harmonics.is_empty() => {
                 return Err(ParameterError::Missing {
@@ -487,7 +487,7 @@ fn filter_samples(x: &[f64], r: &[f64], filter: &ContactFilter) -> Vec<f64> {
         *c *= filter.amplitude(i as f64 * dk) / m as f64;
     }
     spec[0].im = 0.0;
-    if m % 2 == 0 {
+    if m.is_multiple_of(2) {
         spec[m / 2].im = 0.0;
     }
     let mut out = inv.make_output_vec();

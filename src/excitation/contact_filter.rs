@@ -126,7 +126,7 @@ pub enum ContactFilter {
         semi_axis_m: f64,
     },
     /// The tabulated CNOSSOS-EU filter.
-    Cnossos(CnossosFilter),
+    Cnossos(Box<CnossosFilter>),
 }
 
 impl ContactFilter {
@@ -145,9 +145,9 @@ impl ContactFilter {
     /// # Errors
     /// As [`CnossosFilter::new`].
     pub fn cnossos(load_n: f64, diameter_m: f64) -> Result<Self, ParameterError> {
-        Ok(ContactFilter::Cnossos(CnossosFilter::new(
+        Ok(ContactFilter::Cnossos(Box::new(CnossosFilter::new(
             load_n, diameter_m,
-        )?))
+        )?)))
     }
 
     /// The amplitude factor `|H(k)|` (dimensionless, 0..1) at the wavenumber

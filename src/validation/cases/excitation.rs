@@ -217,7 +217,7 @@ pub(super) fn cnossos_filter_tables(_ctx: &Context, _spec: &CaseSpec) -> Result<
         (100e3, 0.92, &CNOSSOS_100KN_920MM_DB),
         (50e3, 0.68, &CNOSSOS_50KN_680MM_DB),
     ] {
-        let f = ContactFilter::Cnossos(CnossosFilter::new(q, d)?);
+        let f = ContactFilter::Cnossos(Box::new(CnossosFilter::new(q, d)?));
         for (i, l) in t.iter().enumerate() {
             worst = worst.max((f.level_db(table_wavelength_m(i)) - l).abs());
         }
@@ -249,7 +249,7 @@ fn rigid_system(ctx: &Context) -> Result<System, Error> {
         s.wheelset().clone(),
         WheelsetModes::rigid(s.modes().total_mass()),
         ctx.config.track.track()?,
-        s.contact().clone(),
+        *s.contact(),
     ))
 }
 
