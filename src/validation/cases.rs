@@ -23,8 +23,8 @@ use crate::time_domain::{
 use crate::track::{min_phase_velocity, residues, Track, WinklerBeam};
 use crate::wheelset::Wheelset;
 
-mod periodic;
 mod excitation;
+mod periodic;
 mod track;
 
 pub(super) use periodic::compute as periodic_compute;
