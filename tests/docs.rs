@@ -128,7 +128,12 @@ fn the_configuration_table_matches_the_declarations() {
                 None => panic!("{}: unset without a display", s.path),
             },
             // the body keys: one value per body
-            (_, None) => assert_eq!(default, "per body", "{}", s.path),
+            // (and the keys of a harmonic of a sum: one value per item)
+            (_, None) => assert!(
+                default == "per body" || default == "per item",
+                "{}: {default}",
+                s.path
+            ),
         }
         checked += 1;
     }
