@@ -80,6 +80,18 @@ fn all_numeric_keys() -> BTreeSet<String> {
     cfg.track.support_mass_kg = Some(150.0);
     cfg.track.support_foundation_stiffness_n_per_m = Some(1e8);
     cfg.track.support_foundation_damping_n_s_per_m = Some(8e4);
+    // the excitation's optional keys and one harmonic of a sum
+    cfg.excitation.contact_semi_axis_m = Some(6e-3);
+    cfg.excitation.wheel_radius_m = Some(0.46);
+    cfg.excitation.flat_depth_m = Some(1e-3);
+    cfg.excitation.flat_length_m = Some(0.08);
+    cfg.excitation.dip_angle_rad = Some(0.01);
+    cfg.excitation.dip_depth_m = Some(2.5e-3);
+    cfg.excitation.harmonics = vec![wheelrail::config::HarmonicParams {
+        amplitude_m: 1e-6,
+        wavelength_m: 0.08,
+        phase_rad: 0.0,
+    }];
     numeric_leaves(
         &toml::from_str(&toml::to_string(&cfg).unwrap()).unwrap(),
         "",
@@ -153,7 +165,8 @@ fn every_parameter_refuses_every_bad_value_with_its_typed_error() {
                     .expect_err(&format!("{} = {value} accepted", spec.path));
                 let named = match body {
                     Some(i) => spec.path.replace("bodies.", &format!("bodies[{i}].")),
-                    None => spec.path.to_string(),
+                    // the one harmonic of a sum the test writes
+                    None => spec.path.replace("harmonics.", "harmonics[0]."),
                 };
                 let msg = err.to_string();
                 let got = match &err {
@@ -522,7 +535,7 @@ proptest! {
         let ok = match err {
             Error::Parameter(ParameterError::NotFinite { .. }) => !value.is_finite(),
             Error::Parameter(ParameterError::NotPositive { .. }) => value <= 0.0 && spec.min > 0.0,
-            Error::Parameter(ParameterError::OutOfRange { .. }) => (value > 0.0 || spec.min == 0.0) && (value < spec.min || value > spec.max),
+            Error::Parameter(ParameterError::OutOfRange { .. }) => (value > 0.0 || spec.min <= 0.0) && (value < spec.min || value > spec.max),
             _ => false,
         };
         prop_assert!(ok, "{} = {value:e}", spec.path);
