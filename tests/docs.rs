@@ -127,10 +127,11 @@ fn the_configuration_table_matches_the_declarations() {
                 ),
                 None => panic!("{}: unset without a display", s.path),
             },
-            // the keys of a list: one value per body or traffic group
+            // the keys of a list: one value per body, traffic group or
+            // harmonic of a sum
             (_, None) => assert!(
-                default == "per body" || default == "per group",
-                "{}",
+                default == "per body" || default == "per group" || default == "per item",
+                "{}: {default}",
                 s.path
             ),
         }

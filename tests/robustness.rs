@@ -66,6 +66,11 @@ fn all_numeric_keys() -> BTreeSet<String> {
     let mut cfg = Config::default();
     cfg.solver.time_step_s = Some(1e-6);
     cfg.solver.duration_s = Some(1.0);
+    cfg.solver.track_harmonics = Some(8.0);
+    cfg.wear.traffic = vec![wheelrail::config::TrafficParams {
+        velocity_m_per_s: 50.0,
+        weight: 1.0,
+    }];
     numeric_leaves(
         &toml::from_str(&toml::to_string(&cfg).unwrap()).unwrap(),
         "",
@@ -80,6 +85,18 @@ fn all_numeric_keys() -> BTreeSet<String> {
     cfg.track.support_mass_kg = Some(150.0);
     cfg.track.support_foundation_stiffness_n_per_m = Some(1e8);
     cfg.track.support_foundation_damping_n_s_per_m = Some(8e4);
+    // the excitation's optional keys and one harmonic of a sum
+    cfg.excitation.contact_semi_axis_m = Some(6e-3);
+    cfg.excitation.wheel_radius_m = Some(0.46);
+    cfg.excitation.flat_depth_m = Some(1e-3);
+    cfg.excitation.flat_length_m = Some(0.08);
+    cfg.excitation.dip_angle_rad = Some(0.01);
+    cfg.excitation.dip_depth_m = Some(2.5e-3);
+    cfg.excitation.harmonics = vec![wheelrail::config::HarmonicParams {
+        amplitude_m: 1e-6,
+        wavelength_m: 0.08,
+        phase_rad: 0.0,
+    }];
     numeric_leaves(
         &toml::from_str(&toml::to_string(&cfg).unwrap()).unwrap(),
         "",
@@ -125,6 +142,15 @@ fn every_parameter_refuses_every_bad_value_with_its_typed_error() {
         };
         for body in bodies {
             for (value, want) in bad {
+                // a key whose range reaches below 0 (a level offset, a dip
+                // height) accepts every finite value of its range
+                if spec.min < 0.0 && value.is_finite() && value >= spec.min && value <= spec.max {
+                    let text = common::config_text_with(spec.path, body, value);
+                    Config::from_toml_str(&text, "case.toml")
+                        .unwrap_or_else(|e| panic!("{} = {value} refused: {e}", spec.path));
+                    tried += 1;
+                    continue;
+                }
                 // a key whose range starts at 0 (zero means "absent": no
                 // rail damping, no slab bending stiffness) accepts 0 and tiny
                 // values and calls a negative one out of range
@@ -144,7 +170,8 @@ fn every_parameter_refuses_every_bad_value_with_its_typed_error() {
                     .expect_err(&format!("{} = {value} accepted", spec.path));
                 let named = match body {
                     Some(i) => spec.path.replace("bodies.", &format!("bodies[{i}].")),
-                    None => spec.path.to_string(),
+                    // the one harmonic of a sum the test writes
+                    None => spec.path.replace("harmonics.", "harmonics[0]."),
                 };
                 let msg = err.to_string();
                 let got = match &err {
@@ -462,7 +489,19 @@ fn the_march_never_produces_nan_or_inf() {
                         .all(|x| x.is_finite()),
                     "V = {v}"
                 );
-                let js = serde_json::to_string(&r.summary).unwrap();
+                // the keys of the periodic track are null on a continuous one
+                let mut sv = serde_json::to_value(&r.summary).unwrap();
+                for k in [
+                    "q_parametric_max_n",
+                    "q_parametric_min_n",
+                    "support_passing_frequency_hz",
+                    "track_harmonics",
+                    "track_harmonics_truncation",
+                ] {
+                    assert!(sv[k].is_null(), "{k}");
+                    sv.as_object_mut().unwrap().remove(k);
+                }
+                let js = sv.to_string();
                 assert!(
                     !js.contains("null"),
                     "non-finite summary value at V = {v}: {js}"
@@ -505,13 +544,15 @@ proptest! {
             2 => spec.max * (1.0 + u) * 10f64.powf(e.abs() / 10.0),
             _ => [f64::NAN, f64::INFINITY, f64::NEG_INFINITY][(u * 3.0) as usize % 3],
         };
+        // a key whose range reaches below 0 accepts the values of its range
+        prop_assume!(!(spec.min < 0.0 && value >= spec.min && value <= spec.max));
         let body = spec.path.starts_with("wheelset.bodies.").then_some(((u * 6.0) as usize).min(5));
         let text = common::config_text_with(spec.path, body, value);
         let err = Config::from_toml_str(&text, "p.toml").unwrap_err();
         let ok = match err {
             Error::Parameter(ParameterError::NotFinite { .. }) => !value.is_finite(),
             Error::Parameter(ParameterError::NotPositive { .. }) => value <= 0.0 && spec.min > 0.0,
-            Error::Parameter(ParameterError::OutOfRange { .. }) => (value > 0.0 || spec.min == 0.0) && (value < spec.min || value > spec.max),
+            Error::Parameter(ParameterError::OutOfRange { .. }) => (value > 0.0 || spec.min <= 0.0) && (value < spec.min || value > spec.max),
             _ => false,
         };
         prop_assert!(ok, "{} = {value:e}", spec.path);
