@@ -154,6 +154,12 @@ fn every_parameter_refuses_every_bad_value_with_its_typed_error() {
                 // a key whose range starts at 0 (zero means "absent": no
                 // rail damping, no slab bending stiffness) accepts 0 and tiny
                 // values and calls a negative one out of range
+                // below a negative lower bound a finite value is out of range
+                let want = if spec.min < 0.0 && value.is_finite() {
+                    Want::OutOfRange
+                } else {
+                    want
+                };
                 let want = match (spec.min == 0.0, value) {
                     (true, v) if v == 0.0 || v == 1e-30 => {
                         let text = common::config_text_with(spec.path, body, value);
@@ -170,8 +176,11 @@ fn every_parameter_refuses_every_bad_value_with_its_typed_error() {
                     .expect_err(&format!("{} = {value} accepted", spec.path));
                 let named = match body {
                     Some(i) => spec.path.replace("bodies.", &format!("bodies[{i}].")),
-                    // the one harmonic of a sum the test writes
-                    None => spec.path.replace("harmonics.", "harmonics[0]."),
+                    // the one harmonic of a sum (traffic group) the test writes
+                    None => spec
+                        .path
+                        .replace("harmonics.", "harmonics[0].")
+                        .replace("traffic.", "traffic[0]."),
                 };
                 let msg = err.to_string();
                 let got = match &err {
