@@ -735,6 +735,11 @@ pub struct Validation {
     pub wall_time_s: f64,
 }
 
+/// Label of the registry cases that check the model family on fixed
+/// presets rather than the configured case: `wheelrail validate` runs them,
+/// the study's validation does not.
+pub const LIBRARY_LABEL: &str = "library";
+
 /// An already computed sweep: the finished points and the failed velocities
 /// with their errors.
 pub type PrecomputedSweep = (Vec<SweepPoint>, Vec<(f64, String)>);
@@ -751,7 +756,13 @@ pub fn validate(
 ) -> Result<(Validation, Context), Error> {
     let start = Instant::now();
     let specs = registry()?;
-    let cases = expand(&specs, quick);
+    // the study (which brings its sweep) validates its case: the checks of
+    // the model family labelled "library" (fixed presets, independent of
+    // the configuration) run in `wheelrail validate` only
+    let cases: Vec<Case> = expand(&specs, quick)
+        .into_iter()
+        .filter(|c| sweep.is_none() || !c.spec.labels.iter().any(|l| l == LIBRARY_LABEL))
+        .collect();
     let mut ctx = Context::new(config, quick)?;
     if let Some((p, f)) = sweep {
         ctx.set_sweep(p, f);
