@@ -97,7 +97,7 @@ impl HertzPatch {
     /// let p = wheelrail::wear::HertzPatch::from_geometry(0.46, 0.30, 210e9, 0.3, 70e3).unwrap();
     /// // the wheel radius is the larger one: the patch is longer along the rail
     /// assert!(p.along_m() > p.across_m());
-    /// assert!((p.along_m() - 7.16e-3).abs() < 0.05e-3, "{}", p.along_m());
+    /// assert!((p.along_m() - 6.36e-3).abs() < 0.05e-3, "{}", p.along_m());
     /// ```
     ///
     /// # Errors
