@@ -28,6 +28,7 @@
 
 pub mod excited;
 pub mod march;
+pub mod moving_load;
 pub mod periodic;
 pub mod run;
 pub mod settings;
@@ -37,9 +38,8 @@ use serde::{Deserialize, Serialize};
 pub use march::{
     march, ContactResponse, KernelResponse, MarchContact, MarchStats, MAX_NEWTON_ITERATIONS,
 };
-pub use run::{
-    moving_load_from_rest, run, RunResult, RunSummary, Solver, TimeHistory, TransientResult,
-};
+pub use moving_load::moving_load_from_rest;
+pub use run::{run, RunResult, RunSummary, Solver, TimeHistory, TransientResult};
 pub use settings::{
     ResolvedRun, RunSettings, DEFAULT_STEPS_PER_CYCLE, DEFAULT_STEPS_PER_RESONANCE, MAX_STEPS,
     MIN_STEPS_PER_CYCLE, MIN_STEPS_PER_RESONANCE, STEADY_STOP_CYCLES,

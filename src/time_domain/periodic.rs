@@ -11,7 +11,11 @@
 use num_complex::Complex64;
 
 use super::march::ContactResponse;
+use super::run::{TimeHistory, CONSISTENCY_POINTS};
+use crate::analysis::SteadyState;
 use crate::convolution::{CausalConvolution, ConvolutionError};
+use crate::frequency::sidebands::Sidebands;
+use crate::green::PeriodicGreen;
 
 /// The periodic-track response: `base` convolves the combined real kernel
 /// `w_w + w^0`, `harmonics[p - 1]` the real and imaginary parts of `w^p`.
@@ -97,4 +101,71 @@ impl<E: CausalConvolution> ContactResponse for PeriodicResponse<E> {
             im.reset();
         }
     }
+}
+
+/// The parametric part of a run on the periodic track.
+#[derive(Debug, Clone)]
+pub struct ParametricRun {
+    /// Steady state of the smooth-rail march (fundamental fitted at the
+    /// corrugation frequency, as the run's).
+    pub steady: SteadyState,
+    /// Its time history.
+    pub history: TimeHistory,
+    /// Samples of one common period of the steady window of the smooth-rail
+    /// march: its first index and length.
+    pub window: (usize, usize),
+    /// The frequency domain with sidebands at the corrugation frequency
+    /// about the parametric state, per unit roughness phasor.
+    pub sidebands: Sidebands,
+}
+
+/// The periodic-track response of `pg` on the engines: `base` on the
+/// combined kernel (first weight `g00`), `harmonics` on the parts of `w^p`.
+pub(super) fn periodic_response<E: CausalConvolution>(
+    pg: &PeriodicGreen,
+    base: E,
+    g00: f64,
+    harmonics: Vec<(E, E)>,
+    dt: f64,
+) -> PeriodicResponse<E> {
+    let g0 = (1..=pg.harmonics() as i64)
+        .map(|p| pg.weights(p)[0])
+        .collect();
+    PeriodicResponse::new(base, g00, harmonics, g0, pg.support_passing_rad_s() * dt)
+}
+
+/// The consistency check of the run (`rail_consistency` there) on the periodic track: `z_r` from the march
+/// against the quasi-static variation plus the direct sums of every
+/// modulated harmonic.
+pub(super) fn periodic_consistency(
+    pg: &PeriodicGreen,
+    q: &[f64],
+    q_ref: f64,
+    z_rail: &[f64],
+) -> f64 {
+    let n = q.len();
+    if n == 0 {
+        return 0.0;
+    }
+    let dt = pg.time_step();
+    let m = pg.harmonics() as i64;
+    (1..=CONSISTENCY_POINTS)
+        .map(|i| (i * (n - 1)) / CONSISTENCY_POINTS)
+        .map(|k| {
+            let t = k as f64 * dt;
+            let mut direct = pg.quasi_static_variation(q_ref, t);
+            for p in 0..=m {
+                let w = pg.weights(p);
+                let sum: Complex64 = w[..=k]
+                    .iter()
+                    .rev()
+                    .zip(&q[..=k])
+                    .map(|(g, qj)| g * (qj - q_ref))
+                    .sum();
+                let e = Complex64::from_polar(1.0, p as f64 * pg.support_passing_rad_s() * t);
+                direct += if p == 0 { sum.re } else { 2.0 * (e * sum).re };
+            }
+            (z_rail[k] - direct).abs()
+        })
+        .fold(0.0, f64::max)
 }

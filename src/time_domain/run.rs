@@ -5,30 +5,24 @@
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 
-use num_complex::Complex64;
 use serde::Serialize;
 
 use super::march::{march, march_steps, ContactResponse, KernelResponse, MarchContact, MarchStats};
-use super::periodic::PeriodicResponse;
+pub use super::periodic::ParametricRun;
+use super::periodic::{periodic_consistency, periodic_response};
 use super::settings::ResolvedRun;
 use super::{Engine, RunSettings};
 use crate::analysis::{
     steady_state_fitted, transient_stats, Record, SteadyMonitor, SteadyState, TransientStats,
 };
-use crate::contact::Contact;
-use crate::convolution::{
-    causal_convolution_full, CausalConvolution, DirectConvolution, FastConvolution,
-    FastConvolutionPlan,
-};
+use crate::convolution::{DirectConvolution, FastConvolution, FastConvolutionPlan};
 use crate::error::{Error, NumericalError};
 use crate::excitation::{Excitation, HarmonicCorrugation};
-use crate::frequency::sidebands::{compliance_coefficients, sideband_response, Sidebands};
+use crate::frequency::sidebands::{compliance_coefficients, sideband_response};
 use crate::green::{
     wheel_response, wheel_weights, GreenDiagnostics, GreenOptions, Kernels, PeriodicGreen,
 };
 use crate::system::System;
-use crate::track::Track;
-use crate::wheelset::WheelsetModes;
 
 /// The time history of a run (docs/model.md sign conventions).
 #[derive(Debug, Clone, Default)]
@@ -182,22 +176,6 @@ pub struct RunResult {
     /// Periodic track: the parametric steady state and the frequency
     /// domain with sidebands about it; `None` on a continuous track.
     pub parametric: Option<ParametricRun>,
-}
-
-/// The parametric part of a run on the periodic track.
-#[derive(Debug, Clone)]
-pub struct ParametricRun {
-    /// Steady state of the smooth-rail march (fundamental fitted at the
-    /// corrugation frequency, as the run's).
-    pub steady: SteadyState,
-    /// Its time history.
-    pub history: TimeHistory,
-    /// Samples of one common period of the steady window of the smooth-rail
-    /// march: its first index and length.
-    pub window: (usize, usize),
-    /// The frequency domain with sidebands at the corrugation frequency
-    /// about the parametric state, per unit roughness phasor.
-    pub sidebands: Sidebands,
 }
 
 /// The plan of the time-domain solution at one velocity and time step:
@@ -790,7 +768,7 @@ fn march_until_steady<R: ContactResponse>(
 /// Steps at which [`rail_consistency`] checks the rail displacement by the
 /// direct sum (evenly spread, the last step included): the check costs
 /// `CONSISTENCY_POINTS N / 2` multiply-adds, a few per step of the march.
-const CONSISTENCY_POINTS: usize = 16;
+pub(super) const CONSISTENCY_POINTS: usize = 16;
 
 /// Largest `|z_r[n] - sum_{j<=n} g_r[n-j] (q_j - q_ref)|` (m) over
 /// [`CONSISTENCY_POINTS`] steps: `z_r` recovered from the march (the
@@ -810,52 +788,6 @@ fn rail_consistency(rail: &[f64], q: &[f64], q_ref: f64, z_rail: &[f64]) -> f64 
                 .zip(&q[..=k])
                 .map(|(g, qj)| g * (qj - q_ref))
                 .sum();
-            (z_rail[k] - direct).abs()
-        })
-        .fold(0.0, f64::max)
-}
-
-/// The periodic-track response of `pg` on the engines: `base` on the
-/// combined kernel (first weight `g00`), `harmonics` on the parts of `w^p`.
-fn periodic_response<E: CausalConvolution>(
-    pg: &PeriodicGreen,
-    base: E,
-    g00: f64,
-    harmonics: Vec<(E, E)>,
-    dt: f64,
-) -> PeriodicResponse<E> {
-    let g0 = (1..=pg.harmonics() as i64)
-        .map(|p| pg.weights(p)[0])
-        .collect();
-    PeriodicResponse::new(base, g00, harmonics, g0, pg.support_passing_rad_s() * dt)
-}
-
-/// [`rail_consistency`] on the periodic track: `z_r` from the march
-/// against the quasi-static variation plus the direct sums of every
-/// modulated harmonic.
-fn periodic_consistency(pg: &PeriodicGreen, q: &[f64], q_ref: f64, z_rail: &[f64]) -> f64 {
-    let n = q.len();
-    if n == 0 {
-        return 0.0;
-    }
-    let dt = pg.time_step();
-    let m = pg.harmonics() as i64;
-    (1..=CONSISTENCY_POINTS)
-        .map(|i| (i * (n - 1)) / CONSISTENCY_POINTS)
-        .map(|k| {
-            let t = k as f64 * dt;
-            let mut direct = pg.quasi_static_variation(q_ref, t);
-            for p in 0..=m {
-                let w = pg.weights(p);
-                let sum: Complex64 = w[..=k]
-                    .iter()
-                    .rev()
-                    .zip(&q[..=k])
-                    .map(|(g, qj)| g * (qj - q_ref))
-                    .sum();
-                let e = Complex64::from_polar(1.0, p as f64 * pg.support_passing_rad_s() * t);
-                direct += if p == 0 { sum.re } else { 2.0 * (e * sum).re };
-            }
             (z_rail[k] - direct).abs()
         })
         .fold(0.0, f64::max)
@@ -898,82 +830,4 @@ pub fn run(system: &System, settings: &RunSettings) -> Result<RunResult, Error> 
     let resolved = settings.resolve(system)?;
     let solver = Solver::new(system, resolved)?;
     solver.run(settings.amplitude)
-}
-
-/// A rigid wheel of mass `M` (kg) rolling at `v` (m/s) on a track `T`,
-/// starting unloaded on the rail (`delta = 0`), under a load on the wheel
-/// that rises from 0 to `P` (N) along a smooth step of degree 7 over `ramp`
-/// s (0: a step at `t = 0`) and stays constant: the contact force and rail displacement
-/// histories. The verification case of a moving constant load (docs/verification.md §1):
-/// the rail deflection settles on `P alpha_r(0, V)`.
-///
-/// # Errors
-/// As [`Kernels::new`] and [`march`].
-#[allow(clippy::too_many_arguments)]
-pub fn moving_load_from_rest(
-    track: &dyn Track,
-    wheel_mass: f64,
-    load: f64,
-    ramp: f64,
-    contact: &Contact,
-    v: f64,
-    dt: f64,
-    steps: usize,
-    engine: Engine,
-) -> Result<(Vec<f64>, Vec<f64>), Error> {
-    // one wheel of mass M on one rail: the rigid "wheelset" of mass 2M
-    // (the receptance convention is per pair of wheel forces)
-    let modes = WheelsetModes::rigid(2.0 * wheel_mass);
-    let kernels = Kernels::new(&modes, track, v, dt, steps, &GreenOptions::default())?;
-    // the load P(t) = P s(t / ramp) on the wheel, s(x) = 35x^4 - 84x^5 + 70x^6 - 20x^7
-    // (smooth step, continuous to the third derivative: it hardly excites the
-    // wheel's bounce); z_w gains int_0^t g_w(t - u) P(u) du with g_w = t / M
-    // for one wheel of mass M, in closed form:
-    // t <= ramp: P ramp^2 [x S1(x) - S2(x)] / M, x = t / ramp, S1 = int s, S2 = int x s;
-    // t > ramp: [P ramp (t S1(1) - ramp S2(1)) + P (t - ramp)^2 / 2] / M
-    let s1 = |x: f64| x.powi(5) * (7.0 + x * (-14.0 + x * (10.0 - 2.5 * x)));
-    let s2 = |x: f64| x.powi(6) * (35.0 / 6.0 + x * (-12.0 + x * (8.75 - 20.0 / 9.0 * x)));
-    let drive: Vec<f64> = (0..steps)
-        .map(|i| {
-            let t = i as f64 * dt;
-            if ramp <= 0.0 {
-                load * t * t / (2.0 * wheel_mass)
-            } else if t <= ramp {
-                let x = t / ramp;
-                load * ramp * ramp * (x * s1(x) - s2(x)) / wheel_mass
-            } else {
-                (load * ramp * (t * s1(1.0) - ramp * s2(1.0)) + 0.5 * load * (t - ramp).powi(2))
-                    / wheel_mass
-            }
-        })
-        .collect();
-    let mc = MarchContact {
-        c_h: contact.hertz_constant(),
-        q_ref: 0.0,
-        delta_ref: 0.0,
-    };
-    let mut q = vec![0.0; steps];
-    let mut delta = vec![0.0; steps];
-    let g = &kernels.combined;
-    match engine {
-        Engine::Fast => {
-            let plan =
-                FastConvolutionPlan::new(g, steps).map_err(|e| NumericalError::CheckFailed {
-                    what: "fast convolution plan",
-                    detail: e.to_string(),
-                })?;
-            let mut resp = KernelResponse::new(FastConvolution::new(&plan), g[0]);
-            march(&mut resp, mc, &drive, dt, &mut q, &mut delta)?;
-        }
-        Engine::Direct => {
-            let e = DirectConvolution::new(g, steps).map_err(|e| NumericalError::CheckFailed {
-                what: "direct convolution",
-                detail: e.to_string(),
-            })?;
-            let mut resp = KernelResponse::new(e, g[0]);
-            march(&mut resp, mc, &drive, dt, &mut q, &mut delta)?;
-        }
-    }
-    let z_rail = causal_convolution_full(&kernels.rail, &q);
-    Ok((q, z_rail))
 }
