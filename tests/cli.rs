@@ -286,12 +286,20 @@ fn run_on_a_discrete_track_reports_the_parametric_force() {
     assert!(hi > q0 && lo < q0, "{hi} {lo}");
     assert!(r["track_harmonics"].as_u64().unwrap() >= 1);
     assert!((r["support_passing_frequency_hz"].as_f64().unwrap() - 60.0 / 0.65).abs() < 1e-9);
+    // the first sidebands are a small fraction of the fundamental at 0.1 um
+    let d0 = r["fd_force_amplitude_n"].as_f64().unwrap();
+    for k in ["fd_lower_sideband_force_n", "fd_upper_sideband_force_n"] {
+        let d = r[k].as_f64().unwrap();
+        assert!(d > 0.0 && d < d0, "{k}: {d} vs {d0}");
+    }
     let c = json(&run(&["run", "--json"]));
     for k in [
         "q_parametric_max_n",
         "q_parametric_min_n",
         "support_passing_frequency_hz",
         "track_harmonics",
+        "fd_lower_sideband_force_n",
+        "fd_upper_sideband_force_n",
     ] {
         assert!(c[k].is_null(), "{k}");
     }

@@ -506,6 +506,8 @@ fn the_march_never_produces_nan_or_inf() {
                     "support_passing_frequency_hz",
                     "track_harmonics",
                     "track_harmonics_truncation",
+                    "fd_lower_sideband_force_n",
+                    "fd_upper_sideband_force_n",
                 ] {
                     assert!(sv[k].is_null(), "{k}");
                     sv.as_object_mut().unwrap().remove(k);

@@ -8,7 +8,7 @@ use std::collections::BTreeSet;
 
 use wheelrail::config::Config;
 use wheelrail::report::write_report;
-use wheelrail::validation::{expand, registry, validate, Category, EVALUATORS};
+use wheelrail::validation::{expand, registry, validate, Category, Support, EVALUATORS};
 
 #[test]
 fn registry_is_well_formed() {
@@ -64,10 +64,24 @@ fn quick_registry_passes_on_the_defaults() {
         })
         .collect();
     assert!(failed.is_empty(), "failed cases:\n{}", failed.join("\n"));
-    assert!(
-        v.cases.iter().all(|c| !c.skipped),
-        "the defaults run every case"
-    );
+    // the defaults run every case but those of a discrete track, which
+    // say why they are skipped
+    let discrete_only: BTreeSet<String> = expand(&registry().unwrap(), true)
+        .into_iter()
+        .filter(|c| c.spec.applies_to == Some(Support::Discrete))
+        .map(|c| c.name)
+        .collect();
+    assert!(!discrete_only.is_empty());
+    for c in &v.cases {
+        assert_eq!(c.skipped, discrete_only.contains(&c.name), "{}", c.name);
+        if c.skipped {
+            assert!(
+                c.detail.contains("applies to a discrete track"),
+                "{}",
+                c.detail
+            );
+        }
+    }
     // the report is written and names every case
     let dir = std::env::temp_dir().join(format!("wheelrail-gates-{}", std::process::id()));
     write_report(&dir, &v, &ctx).unwrap();

@@ -2,6 +2,7 @@
 //! plots inline), `summary.json`, and the plots as SVG files.
 
 pub mod excitation;
+pub mod periodic;
 pub mod plot;
 pub mod track;
 
@@ -75,51 +76,56 @@ pub fn figures(ctx: &Context) -> Result<Vec<Figure>, Error> {
     let q0 = sys.contact().static_load();
     let mut figs = Vec::new();
 
-    // 1. |dQ/r| along the sweep, TD points at 0.1 um
-    let (v1, v2) = (
-        cfg.study.velocity_min_m_per_s,
-        cfg.study.velocity_max_m_per_s,
-    );
-    let mut fd = Vec::new();
-    for i in 0..=300 {
-        let f = v1 / lambda + (v2 - v1) / lambda * i as f64 / 300.0;
-        let p = crate::frequency::receptance_point(sys, f, f * lambda)?;
-        fd.push((f, p.force_per_roughness.norm()));
+    // 1. |dQ/r| along the sweep, TD points at 0.1 um (on a discrete track
+    // with its sidebands)
+    if sys.track().periodic().is_some() {
+        figs.push(periodic::fd_force_transfer(ctx)?);
+    } else {
+        let (v1, v2) = (
+            cfg.study.velocity_min_m_per_s,
+            cfg.study.velocity_max_m_per_s,
+        );
+        let mut fd = Vec::new();
+        for i in 0..=300 {
+            let f = v1 / lambda + (v2 - v1) / lambda * i as f64 / 300.0;
+            let p = crate::frequency::receptance_point(sys, f, f * lambda)?;
+            fd.push((f, p.force_per_roughness.norm()));
+        }
+        let td: Vec<(f64, f64)> = ctx
+            .small
+            .iter()
+            .filter(|((an, _), _)| *an == (SMALL_AMPLITUDE_M * 1e9).round() as u64)
+            .map(|(_, p)| {
+                (
+                    p.summary.excitation_frequency_hz,
+                    p.summary.dynamic_force_amplitude_n / SMALL_AMPLITUDE_M,
+                )
+            })
+            .collect();
+        let c = Chart::new(
+            "Contact force per roughness along the corrugation sweep (V = f lambda)",
+            "corrugation frequency f [Hz]",
+            "|dQ/r| [N/m]",
+        )
+        .legend_left()
+        .with(Series::new(
+            "frequency domain 1/(alpha_w + alpha_r + 1/k_H)",
+            fd,
+            Style::Line,
+            0,
+        ))
+        .with(Series::new(
+            "time domain, 0.1 um: half peak-to-peak / a",
+            td,
+            Style::Points,
+            1,
+        ));
+        figs.push(Figure {
+            stem: "fd_force_transfer".into(),
+            caption: format!("|dQ/r| vs corrugation frequency for {} mm corrugation, the velocity moving with it (V = f lambda, {v1}..{v2} m/s); dots: the non-linear solver at 0.1 um.", lambda * 1e3),
+            svg: render_svg(&c)?,
+        });
     }
-    let td: Vec<(f64, f64)> = ctx
-        .small
-        .iter()
-        .filter(|((an, _), _)| *an == (SMALL_AMPLITUDE_M * 1e9).round() as u64)
-        .map(|(_, p)| {
-            (
-                p.summary.excitation_frequency_hz,
-                p.summary.dynamic_force_amplitude_n / SMALL_AMPLITUDE_M,
-            )
-        })
-        .collect();
-    let c = Chart::new(
-        "Contact force per roughness along the corrugation sweep (V = f lambda)",
-        "corrugation frequency f [Hz]",
-        "|dQ/r| [N/m]",
-    )
-    .legend_left()
-    .with(Series::new(
-        "frequency domain 1/(alpha_w + alpha_r + 1/k_H)",
-        fd,
-        Style::Line,
-        0,
-    ))
-    .with(Series::new(
-        "time domain, 0.1 um: half peak-to-peak / a",
-        td,
-        Style::Points,
-        1,
-    ));
-    figs.push(Figure {
-        stem: "fd_force_transfer".into(),
-        caption: format!("|dQ/r| vs corrugation frequency for {} mm corrugation, the velocity moving with it (V = f lambda, {v1}..{v2} m/s); dots: the non-linear solver at 0.1 um.", lambda * 1e3),
-        svg: render_svg(&c)?,
-    });
 
     // 2. receptances: the same three curves as magnitude and as phase
     let vref = cfg.excitation.velocity_m_per_s;
@@ -204,6 +210,9 @@ pub fn figures(ctx: &Context) -> Result<Vec<Figure>, Error> {
 
     if let Some(r) = &ctx.critical_run {
         figs.extend(fig2_figures(ctx, r)?);
+        if let Some(pt) = sys.track().periodic() {
+            figs.extend(periodic::support_passing(r, pt.spacing_m())?);
+        }
     }
     let pts: Vec<&SweepPoint> = ctx.sweep.iter().collect();
     figs.extend(fig3_figures(&pts, q0, a, lambda)?);
@@ -302,14 +311,29 @@ pub fn fig3_figures(
             .iter()
             .map(|p| (p.summary.velocity_m_per_s, p.summary.q_min_n / 1e3))
             .collect();
-        let lmax: Vec<(f64, f64)> = pts
-            .iter()
-            .map(|p| (p.summary.velocity_m_per_s, p.linear.q_max_n / 1e3))
-            .collect();
-        let lmin: Vec<(f64, f64)> = pts
-            .iter()
-            .map(|p| (p.summary.velocity_m_per_s, p.linear.q_min_n / 1e3))
-            .collect();
+        // on a discrete track the linear prediction is the fundamental of
+        // the model with sidebands (the summary's), beside the parametric
+        // force of the smooth rail
+        let discrete = pts.iter().any(|p| p.summary.q_parametric_max_n.is_some());
+        let linear = |p: &SweepPoint, sign: f64| {
+            let q = if discrete {
+                q0 + sign * p.summary.fd_force_amplitude_n
+            } else if sign > 0.0 {
+                p.linear.q_max_n
+            } else {
+                p.linear.q_min_n
+            };
+            (p.summary.velocity_m_per_s, q / 1e3)
+        };
+        let lmax: Vec<(f64, f64)> = pts.iter().map(|p| linear(p, 1.0)).collect();
+        let lmin: Vec<(f64, f64)> = pts.iter().map(|p| linear(p, -1.0)).collect();
+        let parametric = |x: fn(&SweepPoint) -> Option<f64>| -> Vec<(f64, f64)> {
+            pts.iter()
+                .filter_map(|p| x(p).map(|q| (p.summary.velocity_m_per_s, q / 1e3)))
+                .collect()
+        };
+        let pmax = parametric(|p| p.summary.q_parametric_max_n);
+        let pmin = parametric(|p| p.summary.q_parametric_min_n);
         let vmin = pts
             .first()
             .map(|p| p.summary.velocity_m_per_s)
@@ -331,13 +355,28 @@ pub fn fig3_figures(
         .with(Series::new("Q_max (non-linear)", qmax, Style::Line, 1))
         .with(Series::new("Q_min (non-linear)", qmin, Style::Line, 0))
         .with(Series::new(
-            "Q0 +- a|dQ/r| (frequency domain)",
+            if discrete {
+                "Q0 +- a|D_0| (frequency domain with sidebands)"
+            } else {
+                "Q0 +- a|dQ/r| (frequency domain)"
+            },
             lmax,
             Style::Dashed,
             3,
         ))
-        .with(Series::new("", lmin, Style::Dashed, 3))
-        .with(Series::new(
+        .with(Series::new("", lmin, Style::Dashed, 3));
+        let c = if discrete {
+            c.with(Series::new(
+                "parametric force, smooth rail (max, min)",
+                pmax,
+                Style::Line,
+                2,
+            ))
+            .with(Series::new("", pmin, Style::Line, 2))
+        } else {
+            c
+        };
+        let c = c.with(Series::new(
             "static load Q0",
             vec![(vmin, q0 / 1e3), (vmax, q0 / 1e3)],
             Style::Dashed,
@@ -345,7 +384,12 @@ pub fn fig3_figures(
         ));
         figs.push(Figure {
             stem: "fig3_force_extrema".into(),
-            caption: "Paper's Fig. 3 (top): maximum and minimum contact force of the non-linear solution, the static load, and the linear frequency-domain prediction Q0 +- a|dQ/r| (dashed).".into(),
+            caption: if discrete {
+                "Paper's Fig. 3 (top) on the discrete track: maximum and minimum contact force of the non-linear solution, the band of the parametric force the same case gives on a smooth rail (the support passing alone), the static load, and the fundamental of the linear model with sidebands Q0 +- a|D_0| (dashed)."
+            } else {
+                "Paper's Fig. 3 (top): maximum and minimum contact force of the non-linear solution, the static load, and the linear frequency-domain prediction Q0 +- a|dQ/r| (dashed)."
+            }
+            .into(),
             svg: render_svg(&c)?,
         });
         let asym: Vec<(f64, f64)> = pts
@@ -382,8 +426,9 @@ fn category_title(c: Category) -> &'static str {
     }
 }
 
-/// The report in Markdown.
-pub fn markdown(v: &Validation, ctx: &Context, figs: &[Figure]) -> String {
+/// The report in Markdown; `sections` (Markdown, each starting with a
+/// `## ` title) go after the tables of cases.
+pub fn markdown(v: &Validation, ctx: &Context, figs: &[Figure], sections: &[String]) -> String {
     let mut s = String::new();
     s.push_str("# wheelrail validation report\n\n");
     s.push_str(&format!(
@@ -448,6 +493,9 @@ pub fn markdown(v: &Validation, ctx: &Context, figs: &[Figure]) -> String {
         }
         s.push('\n');
     }
+    for sec in sections {
+        s.push_str(sec);
+    }
     s.push_str("## Tolerances and sources\n\n");
     let mut seen = std::collections::BTreeSet::new();
     for c in &v.cases {
@@ -485,8 +533,46 @@ fn html_escape(t: &str) -> String {
         .replace('>', "&gt;")
 }
 
-/// The report as one self-contained HTML page (the SVG plots inline).
-pub fn html(md_body: &str, v: &Validation, figs: &[Figure]) -> String {
+/// A Markdown section of [`markdown`] as HTML: its title, its table and its
+/// paragraphs (the subset of Markdown the sections use).
+fn section_html(md: &str) -> String {
+    let mut s = String::new();
+    let mut in_table = false;
+    for line in md.lines() {
+        if let Some(t) = line.strip_prefix("## ") {
+            s.push_str(&format!("<h2>{}</h2>\n", html_escape(t)));
+        } else if line.starts_with("|---") {
+            continue;
+        } else if let Some(row) = line.strip_prefix('|') {
+            if !in_table {
+                s.push_str("<table>\n");
+                in_table = true;
+            }
+            let cells: Vec<String> = row
+                .trim_end_matches('|')
+                .split('|')
+                .map(|c| format!("<td>{}</td>", html_escape(c.trim()).replace('`', "")))
+                .collect();
+            s.push_str(&format!("<tr>{}</tr>\n", cells.join("")));
+        } else {
+            if in_table {
+                s.push_str("</table>\n");
+                in_table = false;
+            }
+            if !line.trim().is_empty() {
+                s.push_str(&format!("<p>{}</p>\n", html_escape(line)));
+            }
+        }
+    }
+    if in_table {
+        s.push_str("</table>\n");
+    }
+    s
+}
+
+/// The report as one self-contained HTML page (the SVG plots inline);
+/// `sections` as for [`markdown`].
+pub fn html(md_body: &str, v: &Validation, figs: &[Figure], sections: &[String]) -> String {
     let mut s = String::new();
     s.push_str("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>wheelrail validation report</title>\n<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em;color:#222}table{border-collapse:collapse;font-size:13px;margin-bottom:1.5em}td,th{border:1px solid #ccc;padding:3px 6px;text-align:left}th{background:#f0f0f0}.fail{background:#fdd;font-weight:bold}.pass{color:#070}.skip{color:#777}figure{margin:1.5em 0}figcaption{font-size:13px;color:#444;max-width:760px}</style></head><body>\n");
     s.push_str("<h1>wheelrail validation report</h1>\n");
@@ -526,6 +612,9 @@ pub fn html(md_body: &str, v: &Validation, figs: &[Figure]) -> String {
             ));
         }
         s.push_str("</table>\n");
+    }
+    for sec in sections {
+        s.push_str(&section_html(sec));
     }
     s.push_str("<h2>Figures</h2>\n");
     for f in figs {
@@ -574,8 +663,14 @@ pub fn summary_json(v: &Validation, ctx: &Context) -> serde_json::Value {
 pub fn write_report(dir: &Path, v: &Validation, ctx: &Context) -> Result<Vec<Figure>, Error> {
     ensure_dir(dir)?;
     let figs = figures(ctx)?;
-    let md = markdown(v, ctx, &figs);
-    let page = html(&md, v, &figs);
+    let f_pp = ctx
+        .system
+        .track()
+        .periodic()
+        .map(|p| p.pinned_pinned_frequency_hz());
+    let sections: Vec<String> = periodic::paper_question(ctx, f_pp)?.into_iter().collect();
+    let md = markdown(v, ctx, &figs, &sections);
+    let page = html(&md, v, &figs, &sections);
     for f in &figs {
         write_atomic(&dir.join(format!("{}.svg", f.stem)), f.svg.as_bytes())?;
     }

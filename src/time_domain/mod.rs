@@ -27,6 +27,7 @@
 //!   `z_w = z_r + delta - delta_0 - r`), the analysis and the summary.
 
 pub mod excited;
+pub mod finite_track;
 pub mod march;
 pub mod moving_load;
 pub mod periodic;

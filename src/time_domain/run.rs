@@ -158,6 +158,16 @@ pub struct RunSummary {
     /// `null` on a continuous track.
     #[serde(default)]
     pub track_harmonics_truncation: Option<f64>,
+    /// Periodic track: the amplitude of the frequency-domain force at the
+    /// lower first sideband `Omega - Omega_L` (linear model with sidebands
+    /// about the parametric state, at this run's amplitude), N; `null` on a
+    /// continuous track.
+    #[serde(default)]
+    pub fd_lower_sideband_force_n: Option<f64>,
+    /// Periodic track: the same at the upper first sideband
+    /// `Omega + Omega_L`, N; `null` on a continuous track.
+    #[serde(default)]
+    pub fd_upper_sideband_force_n: Option<f64>,
 }
 
 /// A finished run.
@@ -630,6 +640,12 @@ impl<'s> Solver<'s> {
                 .map(|pg| pg.support_passing_rad_s() / (2.0 * std::f64::consts::PI)),
             track_harmonics: r.track_harmonics,
             track_harmonics_truncation: r.harmonics_truncation,
+            fd_lower_sideband_force_n: parametric
+                .as_ref()
+                .map(|p| (p.sidebands.at(-1) * r_phasor).norm()),
+            fd_upper_sideband_force_n: parametric
+                .as_ref()
+                .map(|p| (p.sidebands.at(1) * r_phasor).norm()),
         };
         Ok(RunResult {
             summary,

@@ -30,7 +30,7 @@ const I: Complex64 = Complex64::new(0.0, 1.0);
 const ZERO: Complex64 = Complex64::new(0.0, 0.0);
 
 /// Half bandwidth of the assembled matrix.
-const BAND: usize = 4;
+pub(super) const BAND: usize = 4;
 
 /// 4-point Gauss-Legendre nodes on `[0, 1]` and weights.
 const GAUSS4: [(f64, f64); 4] = [
@@ -160,13 +160,31 @@ impl FiniteElementTrack {
         self.n_dof
     }
 
+    /// The DOFs and the deflection shape values `N_w(x)` of the element
+    /// holding position `x` (m): the consistent load of a unit point force
+    /// and the deflection `N_w^T u` there.
+    ///
+    /// # Errors
+    /// [`ParameterError`] for `x` outside the rail.
+    pub(super) fn point(&self, x: f64) -> Result<([usize; 4], [f64; 4]), ParameterError> {
+        let (e, xi) = self.locate(x)?;
+        let (nw, _, _) = shape(xi, self.h, self.phi);
+        Ok((self.element_dofs(e), nw))
+    }
+
+    /// The rail's half length from the middle support, m (supports at
+    /// `n L`, `|n| <= half_bays`, plus a half bay at each end).
+    pub fn half_length_m(&self) -> f64 {
+        -self.x_left()
+    }
+
     /// Left end of the rail, m.
     fn x_left(&self) -> f64 {
         -(self.half_bays as f64 + 0.5) * self.p.spacing_m
     }
 
     /// Element index and local coordinate `xi` in `[0, 1]` of position `x`.
-    fn locate(&self, x: f64) -> Result<(usize, f64), ParameterError> {
+    pub(super) fn locate(&self, x: f64) -> Result<(usize, f64), ParameterError> {
         let n_el = (2 * self.half_bays + 1) * self.elements_per_bay;
         let s = (x - self.x_left()) / self.h;
         if !(s >= 0.0 && s <= n_el as f64) {
@@ -180,7 +198,7 @@ impl FiniteElementTrack {
     }
 
     /// The four DOFs of element `e`.
-    fn element_dofs(&self, e: usize) -> [usize; 4] {
+    pub(super) fn element_dofs(&self, e: usize) -> [usize; 4] {
         let a = self.node_dof[e];
         let b = self.node_dof[e + 1];
         [a, a + 1, b, b + 1]
@@ -313,7 +331,7 @@ pub struct MovingRun {
 impl FiniteElementTrack {
     /// Real banded matrices `(K, C, M)` of the time-domain model
     /// (`C = tau K_rail` plus the support dampers).
-    fn assemble_real(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    pub(super) fn assemble_real(&self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         let n = self.n_dof;
         let width = 2 * BAND + 1;
         let idx = |i: usize, j: usize| i * width + (j + BAND - i);
@@ -521,7 +539,7 @@ impl FiniteElementTrack {
 /// Shape functions at `xi` in `[0, 1]` of an element of length `h` with
 /// shear parameter `phi`: deflection `N_w`, rotation `N_psi` and its
 /// derivative `dN_psi/dx`, for the DOFs `(w_1, psi_1, w_2, psi_2)`.
-fn shape(xi: f64, h: f64, phi: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
+pub(super) fn shape(xi: f64, h: f64, phi: f64) -> ([f64; 4], [f64; 4], [f64; 4]) {
     let d = 1.0 + phi;
     let (x2, x3) = (xi * xi, xi * xi * xi);
     let nw = [

@@ -35,6 +35,7 @@ use crate::math::numerics::golden_max;
 
 mod asymptote;
 pub mod discrete;
+pub mod fe_march;
 pub mod finite_element;
 pub mod properties;
 pub mod rail;

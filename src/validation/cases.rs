@@ -24,11 +24,13 @@ use crate::track::{min_phase_velocity, residues, Track, WinklerBeam};
 use crate::wheelset::Wheelset;
 
 mod excitation;
+mod finite_track;
 mod periodic;
 mod track;
 mod wear;
 
 pub(super) use periodic::compute as periodic_compute;
+pub(super) use periodic::configured_checks;
 pub use periodic::PeriodicCheck;
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -168,6 +170,26 @@ pub const EVALUATORS: &[Evaluator] = &[
     ev(
         "periodic_balance_ballasted",
         periodic::periodic_balance_ballasted,
+    ),
+    ev(
+        "periodic_fundamental_configured",
+        periodic::periodic_fundamental_configured,
+    ),
+    ev(
+        "periodic_sidebands_configured",
+        periodic::periodic_sidebands_configured,
+    ),
+    ev(
+        "periodic_balance_configured",
+        periodic::periodic_balance_configured,
+    ),
+    ev(
+        "finite_element_moving_load",
+        finite_track::finite_element_moving_load,
+    ),
+    ev(
+        "finite_element_nonlinear",
+        finite_track::finite_element_nonlinear,
     ),
     ev("wear_no_growth_limits", wear::wear_no_growth_limits),
     ev("wear_uniform_lowering", wear::wear_uniform_lowering),

@@ -23,6 +23,12 @@ pub mod closed_forms;
 
 pub use cases::{evaluator, Evaluator, Measured, PeriodicCheck, EVALUATORS};
 
+/// The periodic-track cross-validations of the configured case (a discrete
+/// track) that a validation run has computed: `(velocity m/s, check)`.
+pub fn configured_periodic_checks(ctx: &Context) -> Vec<(f64, std::sync::Arc<PeriodicCheck>)> {
+    cases::configured_checks(ctx)
+}
+
 /// The periodic-track cross-validation of preset `which` (0: slab-discrete,
 /// 1: ballasted-discrete) at `v` (m/s), outside a registry run.
 ///
@@ -151,6 +157,38 @@ pub struct CaseSpec {
     /// The velocities of the quick subset (default: all).
     #[serde(default)]
     pub quick_velocities: Option<Vec<f64>>,
+    /// The track support the case applies to (default: any); on another
+    /// support the case is skipped with the reason.
+    #[serde(default)]
+    pub applies_to: Option<Support>,
+}
+
+/// The track support a case applies to (`applies_to` of the registry).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Support {
+    /// A continuously supported rail (the paper's model, MODEL.md §1-§9).
+    Continuous,
+    /// A rail on discrete supports (MODEL.md §11).
+    Discrete,
+}
+
+impl Support {
+    /// The support of a system's track.
+    pub fn of(system: &System) -> Self {
+        if system.track().periodic().is_some() {
+            Support::Discrete
+        } else {
+            Support::Continuous
+        }
+    }
+
+    fn as_str(self) -> &'static str {
+        match self {
+            Support::Continuous => "continuous",
+            Support::Discrete => "discrete",
+        }
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -465,7 +503,11 @@ impl Context {
     /// at the configured corrugation with its history (Fig. 2).
     fn run_groups(&self, cases: &[Case]) -> Result<Vec<RunGroup>, Error> {
         let mut wanted: Vec<(f64, f64)> = Vec::new();
-        for c in cases {
+        let support = Support::of(&self.system);
+        for c in cases
+            .iter()
+            .filter(|c| c.spec.applies_to.is_none_or(|a| a == support))
+        {
             wanted.extend((evaluator(&c.spec.evaluator)?.runs)(&c.spec));
         }
         wanted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
@@ -672,8 +714,16 @@ pub fn run_cases(ctx: &mut Context, cases: &[Case]) -> Result<Vec<CaseResult>, E
 /// Evaluates one case and compares it with its expected value.
 fn evaluate_case(ctx: &Context, c: &Case, base: &BTreeMap<String, f64>) -> CaseResult {
     let s = &c.spec;
-    let skipped = s.category == Category::Regression && !ctx.is_default;
-    let measured = if skipped {
+    let support = Support::of(&ctx.system);
+    let off_support = s.applies_to.filter(|a| *a != support);
+    let skipped = (s.category == Category::Regression && !ctx.is_default) || off_support.is_some();
+    let measured = if let Some(a) = off_support {
+        Err(Error::Config(format!(
+            "skipped: the case applies to a {} track, the configured track is {}",
+            a.as_str(),
+            support.as_str()
+        )))
+    } else if skipped {
         Err(Error::Config(
             "skipped: regression baselines apply to the built-in default configuration only".into(),
         ))

@@ -48,8 +48,13 @@ const BALANCE_PER_HARMONIC: usize = 3;
 /// Fewest force harmonics of the harmonic balance.
 const BALANCE_MIN_HARMONICS: usize = 8;
 
+/// The index of the configured case in the context's cache (after the
+/// presets).
+const CONFIGURED: usize = PRESETS.len();
+
 /// Runs (or takes from the context's cache) the check on preset `which`
-/// (index into [`PRESETS`]) at `v` (m/s).
+/// (index into [`PRESETS`], or [`CONFIGURED`]: the configuration under
+/// test) at `v` (m/s).
 pub(crate) fn periodic_check(
     ctx: &Context,
     which: usize,
@@ -63,15 +68,48 @@ pub(crate) fn periodic_check(
         .entry(key)
         .or_default()
         .clone();
-    cell.get_or_init(|| compute(which, v).map(Arc::new).map_err(|e| e.to_string()))
-        .clone()
-        .map_err(Error::Config)
+    cell.get_or_init(|| {
+        let cfg = match PRESETS.get(which) {
+            Some(name) => Config::preset(name),
+            None => Ok(ctx.config.clone()),
+        };
+        cfg.and_then(|c| compute_config(&c, v))
+            .map(Arc::new)
+            .map_err(|e| e.to_string())
+    })
+    .clone()
+    .map_err(Error::Config)
 }
 
+/// The checks of the configured case the context has computed, by
+/// velocity (m/s), in increasing order.
+pub(crate) fn configured_checks(ctx: &Context) -> Vec<(f64, Arc<PeriodicCheck>)> {
+    let map = ctx.periodic.lock().unwrap_or_else(|p| p.into_inner());
+    map.iter()
+        .filter(|((which, _), _)| *which == CONFIGURED)
+        .filter_map(|((_, v), cell)| match cell.get() {
+            Some(Ok(c)) => Some((*v as f64 / 1e3, c.clone())),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The check on preset `which` (index into [`PRESETS`]) at `v` (m/s),
+/// outside a registry run.
+///
+/// # Errors
+/// As the run; [`Error::Config`] for an index out of range.
 pub(crate) fn compute(which: usize, v: f64) -> Result<PeriodicCheck, Error> {
-    let cfg = Config::preset(PRESETS[which])?;
-    let system = System::from_config(&cfg)?;
-    let mut settings = RunSettings::from_config(&cfg);
+    let name = PRESETS
+        .get(which)
+        .ok_or_else(|| Error::Config(format!("no discrete preset {which}")))?;
+    compute_config(&Config::preset(name)?, v)
+}
+
+/// The check on configuration `cfg` (a discrete track) at `v` (m/s).
+fn compute_config(cfg: &Config, v: f64) -> Result<PeriodicCheck, Error> {
+    let system = System::from_config(cfg)?;
+    let mut settings = RunSettings::from_config(cfg);
     settings.velocity = v;
     settings.amplitude = SMALL_AMPLITUDE_M;
     let resolved = settings.resolve(&system)?;
@@ -217,6 +255,27 @@ fn balance(ctx: &Context, spec: &CaseSpec, which: usize) -> Result<Measured, Err
 
 pub(super) fn periodic_balance_slab(ctx: &Context, spec: &CaseSpec) -> Result<Measured, Error> {
     balance(ctx, spec, 0)
+}
+
+pub(super) fn periodic_fundamental_configured(
+    ctx: &Context,
+    spec: &CaseSpec,
+) -> Result<Measured, Error> {
+    fundamental(ctx, spec, CONFIGURED)
+}
+
+pub(super) fn periodic_sidebands_configured(
+    ctx: &Context,
+    spec: &CaseSpec,
+) -> Result<Measured, Error> {
+    sidebands(ctx, spec, CONFIGURED)
+}
+
+pub(super) fn periodic_balance_configured(
+    ctx: &Context,
+    spec: &CaseSpec,
+) -> Result<Measured, Error> {
+    balance(ctx, spec, CONFIGURED)
 }
 
 pub(super) fn periodic_balance_ballasted(
