@@ -211,6 +211,192 @@ pub fn fd_bands_of(
     })
 }
 
+/// One output line of the sideband model per unit roughness phasor at a
+/// roughness frequency `f`: the force `D_p / r` (N/m), the wheel and the
+/// rail displacement at the contact (m/m) at `f + p f_L`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SidebandLine {
+    /// Sideband index `p`.
+    pub p: i64,
+    /// `D_p / r`, N/m.
+    pub force: Complex64,
+    /// Wheel displacement per roughness, m/m.
+    pub wheel: Complex64,
+    /// Rail displacement at the contact per roughness, m/m.
+    pub rail: Complex64,
+}
+
+/// The index of the band of `centres` (Hz) holding `f` (Hz), edges
+/// `lo <= f < hi`.
+fn band_of(centres: &[f64], f: f64) -> Option<usize> {
+    centres.iter().position(|&fc| {
+        let (lo, hi) = third_octave_edges_hz(fc);
+        f >= lo && f < hi
+    })
+}
+
+/// The frequency-domain band prediction with sidebands (docs/model.md
+/// §11.5, §12): each roughness component at `f` (Hz) gives force at
+/// `|f + p f_l|` (`f_l = V / L` Hz); a force band's mean square is
+/// `sum_p integral S_f(k) |D_p / r|^2 dk` over the roughness frequencies
+/// whose `p`-th line falls into it. The roughness is integrated as in
+/// [`fd_bands`] over the bands of `source` (Hz, the bands the spectrum
+/// covers; `psd` may be 0 on parts of them), the output lines binned into
+/// the bands of `centres` (an output line at 0 Hz, the mean, is dropped),
+/// on [`FD_SIDEBAND_POINTS_PER_BAND`] points per band.
+/// `transfer(f)` gives the lines (see [`SidebandLine`]); it is called in
+/// parallel, the sums are taken in a fixed order (the result does not
+/// depend on the number of threads). The roughness of a band of `centres`
+/// is its own integral on the same points.
+///
+/// # Errors
+/// The first error of `transfer` in the order of the points.
+pub fn fd_bands_sidebands<E: Send>(
+    centres: &[f64],
+    source: &[f64],
+    v: f64,
+    f_l: f64,
+    psd: impl Fn(f64) -> f64 + Sync,
+    transfer: impl Fn(f64) -> Result<Vec<SidebandLine>, E> + Sync,
+) -> Result<Vec<FdBand>, E> {
+    use rayon::prelude::*;
+    let mut points = Vec::new();
+    for &fc in source {
+        let (lo, hi) = third_octave_edges_hz(fc);
+        let h = (hi / lo).ln() / FD_SIDEBAND_POINTS_PER_BAND as f64;
+        for i in 0..FD_SIDEBAND_POINTS_PER_BAND {
+            let f = lo * ((i as f64 + 0.5) * h).exp();
+            let k = TWO_PI * f / v;
+            let sk = psd(k) * k * h;
+            if sk > 0.0 {
+                points.push((f, sk));
+            }
+        }
+    }
+    let lines: Vec<Result<Vec<SidebandLine>, E>> =
+        points.par_iter().map(|&(f, _)| transfer(f)).collect();
+    let mut out: Vec<FdBand> = centres
+        .iter()
+        .map(|_| FdBand {
+            roughness_ms: 0.0,
+            force_ms: 0.0,
+            wheel_velocity_ms: 0.0,
+            rail_velocity_ms: 0.0,
+        })
+        .collect();
+    for (&(f, sk), l) in points.iter().zip(lines) {
+        if let Some(b) = band_of(centres, f) {
+            out[b].roughness_ms += sk;
+        }
+        for line in l? {
+            let fo = (f + line.p as f64 * f_l).abs();
+            let Some(b) = band_of(centres, fo) else {
+                continue;
+            };
+            let w2 = (TWO_PI * fo).powi(2);
+            out[b].force_ms += sk * line.force.norm_sqr();
+            out[b].wheel_velocity_ms += sk * line.wheel.norm_sqr() * w2;
+            out[b].rail_velocity_ms += sk * line.rail.norm_sqr() * w2;
+        }
+    }
+    Ok(out)
+}
+
+/// Midpoints per band of the frequency-domain integral with sidebands
+/// ([`fd_bands_sidebands`]): each point costs a sideband solve (`2P + 1`
+/// receptance harmonics of the periodic track); 64 points put 8 across the
+/// half-power width of the sharpest peak (3 % of its frequency), where
+/// the midpoint rule errs by about `(h / width)^2 / 24`, below 0.01 dB.
+pub const FD_SIDEBAND_POINTS_PER_BAND: usize = 64;
+
+/// The band mean squares of lines `(f Hz, mean square)` in the bands of
+/// `centres` (Hz).
+pub fn line_bands(centres: &[f64], lines: &[(f64, f64)]) -> Vec<f64> {
+    let mut out = vec![0.0; centres.len()];
+    for &(f, ms) in lines {
+        if let Some(b) = band_of(centres, f) {
+            out[b] += ms;
+        }
+    }
+    out
+}
+
+/// The frequency domain of a random profile on a periodic track: the
+/// roughness response with sidebands ([`fd_bands_sidebands`]) about the
+/// parametric steady state of the harmonic balance
+/// ([`crate::frequency::sidebands::balance_compliance`], `P` sidebands each
+/// side and `M` rail harmonics), and the parametric force's band mean
+/// squares (its lines at `n V / L`, `2 |D_n|^2` each), N^2.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicFd {
+    /// The roughness response per band.
+    pub bands: Vec<FdBand>,
+    /// The parametric force per band (smooth rail), N^2.
+    pub parametric_force_ms: Vec<f64>,
+    /// Sidebands each side `P`.
+    pub sidebands: usize,
+}
+
+/// [`PeriodicFd`] of `system` on its periodic track `pt` at `v` (m/s) for
+/// the output bands `centres` and the roughness bands `source` (Hz), with
+/// `p` sidebands and `m` rail harmonics.
+///
+/// # Errors
+/// As [`crate::frequency::sidebands::balance_compliance`] (loss of contact
+/// in the parametric state) and [`crate::frequency::sidebands::sideband_response`].
+#[allow(clippy::too_many_arguments)]
+pub fn fd_bands_periodic(
+    system: &crate::system::System,
+    pt: &dyn crate::track::PeriodicTrack,
+    centres: &[f64],
+    source: &[f64],
+    v: f64,
+    p: usize,
+    m: usize,
+    psd: impl Fn(f64) -> f64 + Sync,
+) -> Result<PeriodicFd, crate::error::Error> {
+    use crate::frequency::sidebands::{balance_compliance, sideband_response};
+    let (c, d) = balance_compliance(system, pt, v, p, m)?;
+    let f_l = v / pt.spacing_m();
+    let pb = (d.len() / 2) as i64;
+    let par: Vec<(f64, f64)> = (1..=pb)
+        .map(|n| (n as f64 * f_l, 2.0 * d[(n + pb) as usize].norm_sqr()))
+        .collect();
+    let one = Complex64::new(1.0, 0.0);
+    let bands = fd_bands_sidebands(centres, source, v, f_l, psd, |f| -> Result<_, crate::error::Error> {
+        let s = sideband_response(system, pt, TWO_PI * f, v, &c)?;
+        let pi = s.sidebands() as i64;
+        let lines = (-pi..=pi)
+            .map(|q| {
+                let w = TWO_PI * (f + q as f64 * f_l);
+                let aw = if w < 0.0 {
+                    system.wheel_receptance(-w).conj()
+                } else {
+                    system.wheel_receptance(w)
+                };
+                let dq = s.at(q);
+                // the contact law of row q: rail = delta_q0 - alpha_w D_q - sum_n c_{q-n} D_n
+                let mut rail = if q == 0 { one } else { Complex64::new(0.0, 0.0) } - aw * dq;
+                for n in -pi..=pi {
+                    rail -= c[(q - n + 2 * pi) as usize] * s.at(n);
+                }
+                SidebandLine {
+                    p: q,
+                    force: dq,
+                    wheel: aw * dq,
+                    rail,
+                }
+            })
+            .collect();
+        Ok(lines)
+    })?;
+    Ok(PeriodicFd {
+        bands,
+        parametric_force_ms: line_bands(centres, &par),
+        sidebands: p,
+    })
+}
+
 /// A loss-of-contact interval, s: `(start, end)` of consecutive samples
 /// with `Q <= 0` (end one step past the last).
 pub fn loss_of_contact_intervals(q: &[f64], dt: f64) -> Vec<(f64, f64)> {

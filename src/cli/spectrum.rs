@@ -6,15 +6,19 @@ use std::path::{Path, PathBuf};
 
 use serde_json::json;
 
-use wheelrail::analysis::bands::{fd_bands_of, level_db, ROUGHNESS_REF_M, VELOCITY_REF_M_PER_S};
+use wheelrail::analysis::bands::{
+    fd_bands_of, fd_bands_periodic, level_db, td_bands, FdBand, ROUGHNESS_REF_M,
+    VELOCITY_REF_M_PER_S,
+};
 use wheelrail::config::{Config, ContactFilterKind, ExcitationKind};
-use wheelrail::excitation::{ContactFilter, Excitation, RandomProfile};
+use wheelrail::excitation::{ContactFilter, Excitation, RandomProfile, Smooth};
 use wheelrail::math::bands::third_octave_centres_hz;
 use wheelrail::output::{ensure_dir, time_history_csv, write_atomic};
 use wheelrail::report::excitation::{bar_chart_svg, BarSeries};
 use wheelrail::system::System;
 use wheelrail::time_domain::excited::{run_transient_excitation, ExcitedRun};
 use wheelrail::time_domain::{RunSettings, Solver};
+use wheelrail::track::PeriodicTrack;
 
 use super::parse_as_key;
 use super::run::{name_flag, summary_json};
@@ -115,6 +119,94 @@ pub struct SpectrumOutcome {
     pub wheel_velocity_fd_db: Vec<f64>,
     /// FD rail velocity, dB re 1e-9 m/s.
     pub rail_velocity_fd_db: Vec<f64>,
+    /// On a discretely supported track: the parametric force and the
+    /// roughness response apart.
+    pub periodic: Option<PeriodicBands>,
+}
+
+/// The bands of a random profile on a discretely supported track. Even a
+/// smooth rail gives a force at `V / L` and its harmonics there (lines in
+/// the TD force spectrum): the TD roughness response is the run less the
+/// run on a smooth rail (same time step, duration and window), the FD
+/// one is the linear model with sidebands about the parametric steady
+/// state of the harmonic balance; the parametric force is given apart
+/// (TD: the smooth run's bands; FD: the balance's lines `n V / L`).
+pub struct PeriodicBands {
+    /// TD force less the smooth run's, dB re 1 N.
+    pub force_td_roughness_db: Vec<f64>,
+    /// TD wheel velocity less the smooth run's, dB re 1e-9 m/s.
+    pub wheel_velocity_roughness_db: Vec<f64>,
+    /// TD rail velocity less the smooth run's, dB re 1e-9 m/s.
+    pub rail_velocity_roughness_db: Vec<f64>,
+    /// TD force on a smooth rail, dB re 1 N.
+    pub force_td_parametric_db: Vec<f64>,
+    /// FD (harmonic balance) force on a smooth rail, dB re 1 N.
+    pub force_fd_parametric_db: Vec<f64>,
+    /// Sidebands `P` each side of the FD model.
+    pub sidebands: usize,
+    /// Rail receptance harmonics `M` of the FD model and the run.
+    pub track_harmonics: usize,
+}
+
+/// The TD bands of `run` less those of the smooth-rail run `smooth`
+/// (same window) and the FD prediction with sidebands on the periodic
+/// track `pt`.
+#[allow(clippy::too_many_arguments)]
+fn periodic_bands(
+    system: &System,
+    pt: &dyn PeriodicTrack,
+    settings: &RunSettings,
+    profile: &RandomProfile,
+    run: &ExcitedRun,
+    centres: &[f64],
+    source: &[f64],
+    psd: impl Fn(f64) -> f64 + Sync,
+) -> anyhow::Result<(PeriodicBands, Vec<FdBand>)> {
+    let smooth = run_transient_excitation(
+        system,
+        settings,
+        &Smooth(profile),
+        "spectrum",
+        Some(profile.analysis_window_m()),
+        centres,
+    )
+    .map_err(wheelrail::config::keyed)?;
+    let w = run.window.clone();
+    let (a, b) = (&run.history, &smooth.history);
+    let diff = |x: &[f64], y: &[f64]| -> Vec<f64> {
+        x[w.clone()].iter().zip(&y[w.clone()]).map(|(p, q)| p - q).collect()
+    };
+    let td = td_bands(
+        centres,
+        a.dt,
+        &a.roughness[w.clone()],
+        &diff(&a.q, &b.q),
+        &diff(&a.z_wheel, &b.z_wheel),
+        &diff(&a.z_rail, &b.z_rail),
+    );
+    let m = settings
+        .resolve_for(system, profile)
+        .map_err(wheelrail::config::keyed)?
+        .track_harmonics
+        .unwrap_or(0);
+    let v = settings.velocity;
+    let fd = fd_bands_periodic(system, pt, centres, source, v, m, m, psd)?;
+    Ok((
+        PeriodicBands {
+            force_td_roughness_db: td.force_db,
+            wheel_velocity_roughness_db: td.wheel_velocity_db,
+            rail_velocity_roughness_db: td.rail_velocity_db,
+            force_td_parametric_db: smooth.summary.bands.force_db,
+            force_fd_parametric_db: fd
+                .parametric_force_ms
+                .iter()
+                .map(|ms| level_db(*ms, 1.0))
+                .collect(),
+            sidebands: fd.sidebands,
+            track_harmonics: m,
+        },
+        fd.bands,
+    ))
 }
 
 /// Runs the random profile of `cfg` (kind `spectrum`) at its velocity and
@@ -145,8 +237,18 @@ pub fn spectrum_outcome(cfg: &Config, system: &System) -> anyhow::Result<Spectru
             spectrum.psd(k) * filter.amplitude(k).powi(2)
         }
     };
-    let fd = fd_bands_of(system, &centres, v, psd)?;
+    let (fd, periodic) = match system.track().periodic() {
+        None => (fd_bands_of(system, &centres, v, psd)?, None),
+        Some(pt) => {
+            let source = third_octave_centres_hz(v / lmax, v / lmin);
+            let (p, fd) = periodic_bands(
+                system, pt, &settings, &profile, &run, &centres, &source, psd,
+            )?;
+            (fd, Some(p))
+        }
+    };
     Ok(SpectrumOutcome {
+        periodic,
         run,
         roughness_db: fd
             .iter()
@@ -178,6 +280,11 @@ pub fn bands_json(o: &SpectrumOutcome) -> serde_json::Value {
         "rail_velocity_fd_db": o.rail_velocity_fd_db,
         "wheel_velocity_fd_db": o.wheel_velocity_fd_db,
         "roughness_td_db": b.roughness_db,
+        "force_td_roughness_db": o.periodic.as_ref().map(|p| &p.force_td_roughness_db),
+        "rail_velocity_roughness_db": o.periodic.as_ref().map(|p| &p.rail_velocity_roughness_db),
+        "wheel_velocity_roughness_db": o.periodic.as_ref().map(|p| &p.wheel_velocity_roughness_db),
+        "force_td_parametric_db": o.periodic.as_ref().map(|p| &p.force_td_parametric_db),
+        "force_fd_parametric_db": o.periodic.as_ref().map(|p| &p.force_fd_parametric_db),
     })
 }
 
@@ -257,6 +364,25 @@ pub fn spectrum_command(
             s.steps,
             s.time_step_s
         );
+        if let Some(p) = &o.periodic {
+            println!(
+                "discrete supports: TD roughness response = run less the smooth-rail run; FD with {} sidebands about the parametric state (harmonic balance), M = {}",
+                p.sidebands, p.track_harmonics
+            );
+            println!("band [Hz]  roughness [dB re 1 um]  force TD total / TD roughness / FD [dB re 1 N]  parametric TD / FD [dB re 1 N]");
+            for i in 0..o.centres.len() {
+                println!(
+                    "{:9.1}  {:8.2}  {:8.2} {:8.2} {:8.2}  {:8.2} {:8.2}",
+                    o.centres[i],
+                    o.roughness_db[i],
+                    s.bands.force_db[i],
+                    p.force_td_roughness_db[i],
+                    o.force_fd_db[i],
+                    p.force_td_parametric_db[i],
+                    p.force_fd_parametric_db[i]
+                );
+            }
+        }
         println!("band [Hz]  roughness [dB re 1 um]  force TD / FD [dB re 1 N]  wheel / rail velocity TD [dB re 1e-9 m/s]");
         for i in 0..o.centres.len() {
             println!(
@@ -282,21 +408,46 @@ pub fn spectrum_command(
 /// The bar charts of `spectrum --out`.
 fn spectrum_charts(o: &SpectrumOutcome) -> anyhow::Result<Vec<(String, String)>> {
     let b = &o.run.summary.bands;
-    let force = bar_chart_svg(
-        "Contact force, 1/3-octave bands: time domain and linear frequency domain",
-        "dB re 1 N",
-        &o.centres,
-        &[
-            BarSeries {
-                label: "time domain".into(),
-                values: b.force_db.clone(),
-            },
-            BarSeries {
-                label: "frequency domain".into(),
-                values: o.force_fd_db.clone(),
-            },
-        ],
-    );
+    let force = match &o.periodic {
+        None => bar_chart_svg(
+            "Contact force, 1/3-octave bands: time domain and linear frequency domain",
+            "dB re 1 N",
+            &o.centres,
+            &[
+                BarSeries {
+                    label: "time domain".into(),
+                    values: b.force_db.clone(),
+                },
+                BarSeries {
+                    label: "frequency domain".into(),
+                    values: o.force_fd_db.clone(),
+                },
+            ],
+        ),
+        Some(p) => bar_chart_svg(
+            "Contact force, 1/3-octave bands, discrete supports: roughness response (TD: run less smooth run; FD with sidebands) and parametric force",
+            "dB re 1 N",
+            &o.centres,
+            &[
+                BarSeries {
+                    label: "TD total".into(),
+                    values: b.force_db.clone(),
+                },
+                BarSeries {
+                    label: "TD roughness response".into(),
+                    values: p.force_td_roughness_db.clone(),
+                },
+                BarSeries {
+                    label: "FD with sidebands".into(),
+                    values: o.force_fd_db.clone(),
+                },
+                BarSeries {
+                    label: "parametric (FD balance)".into(),
+                    values: p.force_fd_parametric_db.clone(),
+                },
+            ],
+        ),
+    };
     let rough = bar_chart_svg(
         "Roughness after the contact filter, 1/3-octave bands",
         "dB re 1 um",

@@ -88,6 +88,40 @@ pub trait Excitation: Send + Sync + std::fmt::Debug {
     fn lines(&self) -> Vec<SpectralLine>;
 }
 
+/// The excitation `0` with the time rules of another one: the same
+/// shortest wavelength, spatial period and extent, a smooth rail under the
+/// contact. A run of it with the same settings is the reference that the
+/// parametric force of a discretely supported track is taken from (the
+/// roughness response is the run of the excitation less this run).
+#[derive(Debug, Clone, Copy)]
+pub struct Smooth<'a>(pub &'a dyn Excitation);
+
+impl Excitation for Smooth<'_> {
+    fn roughness(&self, _x: f64) -> f64 {
+        0.0
+    }
+
+    fn sample(&self, _v: f64, _dt: f64, out: &mut [f64]) {
+        out.fill(0.0);
+    }
+
+    fn shortest_wavelength(&self) -> f64 {
+        self.0.shortest_wavelength()
+    }
+
+    fn spatial_period(&self) -> Option<f64> {
+        self.0.spatial_period()
+    }
+
+    fn extent(&self) -> Option<f64> {
+        self.0.extent()
+    }
+
+    fn lines(&self) -> Vec<SpectralLine> {
+        Vec::new()
+    }
+}
+
 /// Short-pitch corrugation `r(x) = a sin(2 pi x / lambda)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HarmonicCorrugation {

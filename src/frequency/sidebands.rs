@@ -327,3 +327,51 @@ pub fn parametric_harmonic_balance(
     }
     .into())
 }
+
+/// Force harmonics of [`balance_compliance`]'s harmonic balance per rail
+/// harmonic kept (the march's force has them all; the registry's balance
+/// check uses the same rule).
+pub const BALANCE_PER_HARMONIC: usize = 3;
+/// Fewest force harmonics of [`balance_compliance`]'s harmonic balance.
+pub const BALANCE_MIN_HARMONICS: usize = 8;
+/// Samples per force harmonic and bay of the compliance coefficients of
+/// [`balance_compliance`] (the force is band-limited to the balance's
+/// harmonics; `1 / k_H(t)` is smooth, its coefficients converge
+/// geometrically).
+const COMPLIANCE_SAMPLES_PER_HARMONIC: usize = 16;
+
+/// The parametric steady state by harmonic balance
+/// ([`parametric_harmonic_balance`], `max(3 M, 8)` force harmonics, `M`
+/// rail harmonics) at `v` (m/s) and the compliance coefficients `c_j`
+/// (m/N, `j = -2P..2P`) of `1 / k_H(t)` about it for [`sideband_response`]:
+/// the frequency domain's own linearisation point, no time-domain run.
+/// Returns `(c, D)`, `D_n` (N, `n = -P_b..P_b`, index `n + P_b`) the
+/// balance's force harmonics, `Q(t) = Q0 + sum_n D_n e^{i n Omega_L t}`.
+///
+/// # Errors
+/// As [`parametric_harmonic_balance`] and [`compliance_coefficients`].
+pub fn balance_compliance(
+    system: &System,
+    pt: &dyn PeriodicTrack,
+    v: f64,
+    p: usize,
+    m: usize,
+) -> Result<(Vec<Complex64>, Vec<Complex64>), Error> {
+    let q0 = system.contact().static_load();
+    let pb = (BALANCE_PER_HARMONIC * m).max(BALANCE_MIN_HARMONICS);
+    let d = parametric_harmonic_balance(system, pt, v, q0, pb, m)?;
+    let omega_l = 2.0 * PI * v / pt.spacing_m();
+    let n = COMPLIANCE_SAMPLES_PER_HARMONIC * (2 * pb.max(2 * p) + 1);
+    let dt = 2.0 * PI / omega_l / n as f64;
+    let pbi = pb as i64;
+    let q: Vec<f64> = (0..n)
+        .map(|i| {
+            let th = 2.0 * PI * i as f64 / n as f64;
+            q0 + (-pbi..=pbi)
+                .map(|k| (d[(k + pbi) as usize] * Complex64::from_polar(1.0, k as f64 * th)).re)
+                .sum::<f64>()
+        })
+        .collect();
+    let c = compliance_coefficients(&q, 0.0, dt, omega_l, system.contact().hertz_constant(), p)?;
+    Ok((c, d))
+}

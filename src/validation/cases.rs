@@ -194,6 +194,10 @@ pub const EVALUATORS: &[Evaluator] = &[
     ),
     ev("spectrum_fd_td_bands", excitation::spectrum_fd_td_bands),
     ev(
+        "spectrum_fd_td_bands_discrete",
+        excitation::spectrum_fd_td_bands_discrete,
+    ),
+    ev(
         "spectrum_full_level_distance",
         excitation::spectrum_full_level_distance,
     ),

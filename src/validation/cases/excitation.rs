@@ -9,7 +9,9 @@ use std::sync::Arc;
 
 use super::super::{CaseSpec, Context};
 use super::{arg, m_detail, m_exp, Measured, TWO_PI};
-use crate::analysis::bands::{fd_bands_of, level_db, periodogram, ROUGHNESS_REF_M};
+use crate::analysis::bands::{
+    fd_bands_of, fd_bands_periodic, level_db, periodogram, td_bands, ROUGHNESS_REF_M,
+};
 use crate::analysis::impact::{impact_peaks, jenkins_p2};
 use crate::config::{Config, ExcitationKind};
 use crate::contact::Contact;
@@ -20,7 +22,8 @@ use crate::excitation::contact_filter::{
 };
 use crate::excitation::spectrum::line_band_mean_square;
 use crate::excitation::{
-    BandSpectrum, ContactFilter, CosineBump, DippedJoint, Excitation, RandomProfile, WheelFlat,
+    BandSpectrum, ContactFilter, CosineBump, DippedJoint, Excitation, RandomProfile, Smooth,
+    WheelFlat,
 };
 use crate::math::bands::third_octave_centres_hz;
 use crate::system::System;
@@ -68,8 +71,15 @@ fn spectrum_config(base: &Config, v: f64, offset_db: f64) -> Config {
     c
 }
 
+/// The discretely supported preset of the band cross-validation.
+const DISCRETE_PRESET: &str = "slab-discrete";
+
 /// The TD band levels of force and the FD prediction, dB re 1 N, at the
-/// bands of `FD_TD_BANDS_HZ`.
+/// bands of `FD_TD_BANDS_HZ`. On a discretely supported track the TD is
+/// the roughness response (the run less the same run on a smooth rail:
+/// the parametric force's lines at `n V / L` cancel) and the FD the
+/// linear model with sidebands about the parametric steady state of the
+/// harmonic balance ([`fd_bands_periodic`]).
 fn td_fd_force_bands(cfg: &Config, system: &System) -> Result<Vec<(f64, f64, f64)>, Error> {
     let e = &cfg.excitation;
     let profile = e.random_profile(&cfg.contact)?;
@@ -77,26 +87,52 @@ fn td_fd_force_bands(cfg: &Config, system: &System) -> Result<Vec<(f64, f64, f64
     let filter = e.filter(&cfg.contact)?;
     let v = e.velocity_m_per_s;
     let centres = third_octave_centres_hz(FD_TD_BANDS_HZ.0, FD_TD_BANDS_HZ.1);
-    let run = run_transient_excitation(
-        system,
-        &RunSettings::from_config(cfg),
-        &profile,
-        "spectrum",
-        Some(profile.analysis_window_m()),
-        &centres,
-    )?;
+    let settings = RunSettings::from_config(cfg);
+    let window = Some(profile.analysis_window_m());
+    let run = run_transient_excitation(system, &settings, &profile, "spectrum", window, &centres)?;
     let (lmin, lmax) = (e.min_wavelength_m, e.max_wavelength_m);
-    let fd = fd_bands_of(system, &centres, v, |k| {
+    let psd = |k: f64| {
         let l = TWO_PI / k;
         if l < lmin || l > lmax {
             0.0
         } else {
             spectrum.psd(k) * filter.amplitude(k).powi(2)
         }
-    })?;
+    };
+    let (td, fd) = match system.track().periodic() {
+        None => (
+            run.summary.bands.force_db.clone(),
+            fd_bands_of(system, &centres, v, psd)?,
+        ),
+        Some(pt) => {
+            let smooth = run_transient_excitation(
+                system,
+                &settings,
+                &Smooth(&profile),
+                "spectrum",
+                window,
+                &centres,
+            )?;
+            let w = run.window.clone();
+            let dq: Vec<f64> = run.history.q[w.clone()]
+                .iter()
+                .zip(&smooth.history.q[w.clone()])
+                .map(|(a, b)| a - b)
+                .collect();
+            let zero = vec![0.0; dq.len()];
+            let td = td_bands(&centres, run.history.dt, &zero, &dq, &zero, &zero).force_db;
+            let m = settings
+                .resolve_for(system, &profile)?
+                .track_harmonics
+                .unwrap_or(0);
+            let source = third_octave_centres_hz(v / lmax, v / lmin);
+            let fd = fd_bands_periodic(system, pt, &centres, &source, v, m, m, psd)?;
+            (td, fd.bands)
+        }
+    };
     Ok(centres
         .iter()
-        .zip(&run.summary.bands.force_db)
+        .zip(&td)
         .zip(&fd)
         .map(|((f, td), b)| (*f, *td, level_db(b.force_ms, 1.0)))
         .collect())
@@ -120,6 +156,41 @@ pub(super) fn spectrum_fd_td_bands(ctx: &Context, spec: &CaseSpec) -> Result<Mea
             worst.2,
             worst.3,
             bands.len()
+        ),
+    )
+}
+
+/// As [`spectrum_fd_td_bands`] on the discretely supported preset
+/// [`DISCRETE_PRESET`] (its own wheelset, track and contact): the TD
+/// roughness response against the FD with sidebands, with a realisation
+/// of a whole number of bays (the sidebands `f + p V / L` of the lines
+/// `f = n V / length` then fall on the FFT bins as well).
+pub(super) fn spectrum_fd_td_bands_discrete(
+    _ctx: &Context,
+    spec: &CaseSpec,
+) -> Result<Measured, Error> {
+    let v = arg(spec, "velocity")?;
+    let base = Config::preset(DISCRETE_PRESET)?;
+    let mut cfg = spectrum_config(&base, v, SMALL_LEVEL_OFFSET_DB);
+    let bay = cfg.track.support_spacing_m;
+    cfg.excitation.length_m = (REALISATION_LENGTH_M / bay).round() * bay;
+    let system = System::from_config(&cfg)?;
+    let bands = td_fd_force_bands(&cfg, &system)?;
+    let worst = bands
+        .iter()
+        .map(|(f, td, fd)| ((td - fd).abs(), *f))
+        .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
+    let list: Vec<String> = bands
+        .iter()
+        .map(|(f, td, fd)| format!("{f:.0} Hz {:+.2}", td - fd))
+        .collect();
+    m_detail(
+        worst.0,
+        format!(
+            "{DISCRETE_PRESET}, {:.2} m realisation; worst band {:.0} Hz; TD - FD per band (dB): {}",
+            cfg.excitation.length_m,
+            worst.1,
+            list.join(", ")
         ),
     )
 }
