@@ -45,42 +45,69 @@ fn elliptic_k_and_sum(k: f64) -> (f64, f64) {
     (std::f64::consts::PI / (2.0 * a), sum)
 }
 
-/// Hertz constant `C_H`, N/m^1.5, of a wheel of rolling radius `r_wheel`
-/// (m, flat transversally: conical tread) on a rail of crown radius
-/// `r_rail` (m, straight longitudinally), both of Young's modulus `young`
-/// (Pa) and Poisson's ratio `nu`:
-/// curvature sums `A = 1/(2 R_wheel)`, `B = 1/(2 R_rail)`,
+/// The elliptic Hertz contact of a wheel of rolling radius `r_wheel` (m,
+/// flat transversally: conical tread) on a rail of crown radius `r_rail`
+/// (m, straight longitudinally) at one normal load ([`hertz_ellipse`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HertzEllipse {
+    /// Semi-axis along the rail, m.
+    pub along_m: f64,
+    /// Semi-axis across the rail, m.
+    pub across_m: f64,
+    /// Approach (compression) `delta` of the bodies, m.
+    pub approach_m: f64,
+    /// The Hertz constant `C_H = Q / delta^(3/2)`, N/m^1.5 (independent of
+    /// the load; the sphere value `(4/3) E* sqrt(R)` for a circle).
+    pub hertz_constant_n_per_m1_5: f64,
+}
+
+/// Elliptic Hertz theory (Johnson, Contact Mechanics, 1985, §4.2) for a
+/// wheel of rolling radius `r_wheel` (m) on a rail crown of radius
+/// `r_rail` (m), both of Young's modulus `young` (Pa) and Poisson's ratio
+/// `nu`, at the normal load `load` (N): curvature sums `A = 1/(2 R_wheel)`
+/// (along the rail), `B = 1/(2 R_rail)` (across),
 /// `E* = E / (2 (1 - nu^2))`; the eccentricity `e` of the contact ellipse
 /// solves `B/A = [E(e)/(1 - e^2) - K(e)] / [K(e) - E(e)]` (with `B >= A`,
-/// else the roles swap); then `a^3 = 3 Q (K - E) / (2 pi E* A e^2)`,
-/// `delta = 3 Q K / (2 pi a E*)` and `C_H = Q / delta^(3/2)` (independent of
-/// `Q`). For `A = B` it is the sphere value `(4/3) E* sqrt(R)`.
+/// else the roles swap; solved in `m = e^2` in the form
+/// `(m - S) / ((1 - m) S)`, `S = 1 - E/K`, free of cancellation as
+/// `m -> 0`); the semi-major axis (in the direction of the smaller
+/// curvature sum) `c^3 = 3 Q (K - E) / (2 pi E* A_min e^2)`, the semi-minor
+/// `c sqrt(1 - e^2)`, the approach `delta = 3 Q K / (2 pi c E*)` and
+/// `C_H = Q / delta^(3/2)`. For `A = B` (within 1e-12) the circle:
+/// `c = (3 Q R / (4 E*))^(1/3)`, `delta = c^2 / R`, `C_H = (4/3) E* sqrt(R)`.
+/// The one solve of the crate: the Hertz constant ([`hertz_constant`]),
+/// the wear law's patch and the contact filter's semi-axis use it.
 ///
 /// ```
-/// // docs/verification.md §4: 0.46 m wheel on a 0.30 m rail crown, steel
-/// let c = wheelrail::contact::hertz_constant(0.46, 0.30, 210e9, 0.3).unwrap();
-/// assert!((c / 9.4125e10 - 1.0).abs() < 1e-5);
+/// // the paper's wheel 0.46 m on a 0.30 m crown at 70 kN: longer along the rail
+/// let h = wheelrail::contact::hertz_ellipse(0.46, 0.30, 210e9, 0.3, 70e3).unwrap();
+/// assert!((h.along_m - 6.36e-3).abs() < 0.05e-3 && h.across_m < h.along_m);
 /// ```
 ///
 /// # Errors
 /// [`NumericalError`] if the eccentricity equation cannot be solved (only
 /// for curvature ratios beyond 1e12).
-pub fn hertz_constant(
+pub fn hertz_ellipse(
     r_wheel: f64,
     r_rail: f64,
     young: f64,
     nu: f64,
-) -> Result<f64, NumericalError> {
+    load: f64,
+) -> Result<HertzEllipse, NumericalError> {
     let e_star = young / (2.0 * (1.0 - nu * nu));
-    let (mut a, mut b) = (1.0 / (2.0 * r_wheel), 1.0 / (2.0 * r_rail));
-    if a > b {
-        std::mem::swap(&mut a, &mut b);
-    }
+    let (along, across) = (1.0 / (2.0 * r_wheel), 1.0 / (2.0 * r_rail));
+    let (a, b) = (along.min(across), along.max(across));
     let ratio = b / a;
     if (ratio - 1.0).abs() < 1e-12 {
-        // circular contact
+        // circular contact: Q = (4/3) E* sqrt(R) delta^(3/2), c = sqrt(R delta)
         let r = 1.0 / (2.0 * a);
-        return Ok(4.0 / 3.0 * e_star * r.sqrt());
+        let c = (3.0 * load * r / (4.0 * e_star)).cbrt();
+        return Ok(HertzEllipse {
+            along_m: c,
+            across_m: c,
+            approach_m: c * c / r,
+            hertz_constant_n_per_m1_5: 4.0 / 3.0 * e_star * r.sqrt(),
+        });
     }
     // solve in m = e^2 on (0, 1); the right side rises from 1 to infinity
     // [E/(1-m) - K] / [K - E] = (m - S) / ((1 - m) S) with E = K (1 - S):
@@ -110,12 +137,45 @@ pub fn hertz_constant(
         "Hertz contact-ellipse eccentricity",
     )?;
     let (k, s) = elliptic_k_and_sum(m.sqrt());
-    // C_H = Q / delta^1.5 with a = (3 Q (K-E) / (2 pi E* A e^2))^(1/3),
-    // delta = 3 Q K / (2 pi a E*); take Q = 1 N; K - E = K S
-    let q = 1.0;
+    // K - E = K S
+    let q = load;
     let semi = (3.0 * q * k * s / (2.0 * std::f64::consts::PI * e_star * a * m)).cbrt();
     let delta = 3.0 * q * k / (2.0 * std::f64::consts::PI * semi * e_star);
-    Ok(q / delta.powf(1.5))
+    let minor = semi * (1.0 - m).sqrt();
+    let (along_m, across_m) = if along <= across {
+        (semi, minor)
+    } else {
+        (minor, semi)
+    };
+    Ok(HertzEllipse {
+        along_m,
+        across_m,
+        approach_m: delta,
+        hertz_constant_n_per_m1_5: q / delta.powf(1.5),
+    })
+}
+
+/// Hertz constant `C_H`, N/m^1.5, of a wheel of rolling radius `r_wheel`
+/// (m) on a rail of crown radius `r_rail` (m), both of Young's modulus
+/// `young` (Pa) and Poisson's ratio `nu`: [`hertz_ellipse`] at 1 N
+/// (`C_H` is independent of the load). For `A = B` it is the sphere value
+/// `(4/3) E* sqrt(R)`.
+///
+/// ```
+/// // docs/verification.md §4: 0.46 m wheel on a 0.30 m rail crown, steel
+/// let c = wheelrail::contact::hertz_constant(0.46, 0.30, 210e9, 0.3).unwrap();
+/// assert!((c / 9.4125e10 - 1.0).abs() < 1e-5);
+/// ```
+///
+/// # Errors
+/// As [`hertz_ellipse`].
+pub fn hertz_constant(
+    r_wheel: f64,
+    r_rail: f64,
+    young: f64,
+    nu: f64,
+) -> Result<f64, NumericalError> {
+    hertz_ellipse(r_wheel, r_rail, young, nu, 1.0).map(|h| h.hertz_constant_n_per_m1_5)
 }
 
 /// Name of the Hertz constant in errors of the physics layer.

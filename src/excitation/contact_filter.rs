@@ -197,13 +197,9 @@ pub fn hertz_1d_transfer(u: f64) -> f64 {
 /// The semi-axis (m) along the rail of the elliptic Hertz patch of a wheel of
 /// rolling radius `r_wheel` (m) on a rail crown of transverse radius
 /// `r_rail` (m), both of Young's modulus `young` (Pa) and Poisson's ratio
-/// `nu`, at the normal load `load` (N). Relative curvatures `A = 1/(2
-/// r_wheel)` along the rail, `B = 1/(2 r_rail)` across; with `m = e^2` of the
-/// ellipse solving `B/A = (E/(1-m) - K)/(K - E)` (or its inverse), the
-/// semi-axis in the direction of the smaller curvature is
-/// `(3 Q (K - E) / (2 pi E* A_min m))^(1/3)` and the other is that times
-/// `sqrt(1 - m)`, `E* = E / (2 (1 - nu^2))` (the convention of
-/// [`crate::contact::hertz_constant`]).
+/// `nu`, at the normal load `load` (N): [`crate::contact::hertz_ellipse`]
+/// (elliptic Hertz theory, the solve shared with the Hertz constant and the
+/// wear law's patch).
 ///
 /// # Errors
 /// [`ParameterError`] for inputs not positive and finite or a Poisson's
@@ -226,44 +222,12 @@ pub fn hertz_semi_axis_along_rail(
             reason: format!("nu = {} must lie in [0, 0.5)", fmt_value(nu)),
         });
     }
-    let e_star = young / (2.0 * (1.0 - nu * nu));
-    let (along, across) = (1.0 / (2.0 * r_wheel), 1.0 / (2.0 * r_rail));
-    let (a_min, a_max) = (along.min(across), along.max(across));
-    let ratio = a_max / a_min;
-    if (ratio - 1.0).abs() < 1e-12 {
-        // circle: a = (3 Q R / (4 E*))^(1/3) with R = 1/(2 A), E* as above
-        // (Q = (4/3) E* sqrt(R) delta^(3/2), a = sqrt(R delta))
-        let r = 1.0 / (2.0 * a_min);
-        return Ok((3.0 * load * r / (4.0 * e_star)).cbrt());
-    }
-    let f = |m: f64| {
-        let (k, e) = crate::contact::elliptic_ke(m.sqrt());
-        (e / (1.0 - m) - k) / (k - e) - ratio
-    };
-    let mut hi = 0.5;
-    let mut tries = 0;
-    while f(hi) < 0.0 {
-        hi = 1.0 - 0.5 * (1.0 - hi);
-        tries += 1;
-        if tries > 60 {
-            return Err(ParameterError::Inconsistent {
-                parameter: "wheel radius".into(),
-                reason: format!("curvature ratio {ratio:e} too large for the Hertz ellipse"),
-            });
-        }
-    }
-    let m = crate::math::numerics::brent_root(f, 1e-12, hi, 1e-15, "Hertz ellipse eccentricity")
+    crate::contact::hertz_ellipse(r_wheel, r_rail, young, nu, load)
+        .map(|h| h.along_m)
         .map_err(|e| ParameterError::Inconsistent {
             parameter: "wheel radius".into(),
             reason: e.to_string(),
-        })?;
-    let (k, e) = crate::contact::elliptic_ke(m.sqrt());
-    let major = (3.0 * load * (k - e) / (2.0 * std::f64::consts::PI * e_star * a_min * m)).cbrt();
-    Ok(if along <= across {
-        major
-    } else {
-        major * (1.0 - m).sqrt()
-    })
+        })
 }
 
 /// The exact wavelength (m) of table band `i` (0: 200 cm).

@@ -5,8 +5,9 @@
 
 use std::f64::consts::PI;
 
+#[cfg(test)]
 use crate::contact::elliptic_ke;
-use crate::error::{positive, NumericalError, ParameterError};
+use crate::error::{positive, ParameterError};
 
 /// Names of the wear-law quantities in errors (the configuration layer maps
 /// them to its keys with [`ParameterError::with_parameter`]).
@@ -90,8 +91,9 @@ impl HertzPatch {
     /// `B/A = [E(e)/(1 - e^2) - K(e)] / [K(e) - E(e)]` (the major axis lies
     /// in the direction of the smaller curvature sum), the semi-major axis
     /// `c^3 = 3 Q (K - E) / (2 pi E* A_min e^2)` and the semi-minor axis
-    /// `c sqrt(1 - e^2)` (Johnson, Contact Mechanics, 1985, §4.2; the same
-    /// equations as [`crate::contact::hertz_constant`]).
+    /// `c sqrt(1 - e^2)` (Johnson, Contact Mechanics, 1985, §4.2): the
+    /// solve of [`crate::contact::hertz_ellipse`], shared with the Hertz
+    /// constant and the contact filter.
     ///
     /// ```
     /// let p = wheelrail::wear::HertzPatch::from_geometry(0.46, 0.30, 210e9, 0.3, 70e3).unwrap();
@@ -102,7 +104,7 @@ impl HertzPatch {
     ///
     /// # Errors
     /// [`ParameterError`] for a value not finite and positive or a Poisson
-    /// ratio outside `(0, 0.5)`; [`NumericalError`] if the eccentricity
+    /// ratio outside `(0, 0.5)`; [`crate::NumericalError`] if the eccentricity
     /// equation cannot be solved.
     pub fn from_geometry(
         r_wheel: f64,
@@ -116,45 +118,8 @@ impl HertzPatch {
         positive(names::YOUNG, young, "Pa")?;
         in_range(names::POISSON, nu, "", 1e-6, 0.4999)?;
         positive(names::STATIC_LOAD, q0, "N")?;
-        let e_star = young / (2.0 * (1.0 - nu * nu));
-        let along = 1.0 / (2.0 * r_wheel);
-        let across = 1.0 / (2.0 * r_rail);
-        let (small, large) = (along.min(across), along.max(across));
-        let ratio = large / small;
-        let f = |m: f64| {
-            let (k, e) = elliptic_ke(m.sqrt());
-            (e / (1.0 - m) - k) / (k - e) - ratio
-        };
-        // below this e^2 the ratio is within 1e-6 of 1: a circular patch
-        const M_MIN: f64 = 1e-6;
-        let (major, minor) = if !(f(M_MIN) < 0.0) {
-            let c = (3.0 * q0 / (8.0 * e_star * small)).cbrt();
-            (c, c)
-        } else {
-            let mut hi = 0.5;
-            let mut tries = 0;
-            while f(hi) < 0.0 {
-                hi = 1.0 - 0.5 * (1.0 - hi);
-                tries += 1;
-                if tries > 60 {
-                    return Err(NumericalError::NoConvergence {
-                        what: "Hertz patch eccentricity",
-                        detail: format!("curvature ratio {ratio:e} too large"),
-                    }
-                    .into());
-                }
-            }
-            let m =
-                crate::math::numerics::brent_root(f, M_MIN, hi, 1e-15, "Hertz patch eccentricity")?;
-            let (k, e) = elliptic_ke(m.sqrt());
-            let c = (3.0 * q0 * (k - e) / (2.0 * PI * e_star * small * m)).cbrt();
-            (c, c * (1.0 - m).sqrt())
-        };
-        let (a0, b0) = if along <= across {
-            (major, minor)
-        } else {
-            (minor, major)
-        };
+        let h = crate::contact::hertz_ellipse(r_wheel, r_rail, young, nu, q0)?;
+        let (a0, b0) = (h.along_m, h.across_m);
         Ok(HertzPatch { a0, b0, q0 })
     }
 
