@@ -451,6 +451,57 @@ mod tests {
         assert_eq!(iv, vec![(0.5, 1.5), (2.0, 2.5), (3.0, 3.5)]);
     }
 
+    /// The midpoint sums of `c / k` over whole bands are exact to rounding.
+    const SUM_TOL: f64 = 1e-9;
+
+    #[test]
+    fn a_sideband_carries_its_roughness_into_the_band_it_lands_in() {
+        // S(k) = c / k on the 100 Hz band; the force line p = +1 at f + 1 kHz
+        // (|D_1 / r| = 3) lands in the 1 kHz band, p = 0 (|D_0 / r| = 2) stays
+        let centres = crate::math::bands::third_octave_centres_hz(100.0, 1000.0);
+        let source = crate::math::bands::third_octave_centres_hz(100.0, 100.0);
+        let zero = Complex64::new(0.0, 0.0);
+        let b = fd_bands_sidebands::<()>(
+            &centres,
+            &source,
+            30.0,
+            1000.0,
+            |k| 1e-12 / k,
+            |_| {
+                Ok(vec![
+                    SidebandLine {
+                        p: 0,
+                        force: Complex64::new(2.0, 0.0),
+                        wheel: zero,
+                        rail: zero,
+                    },
+                    SidebandLine {
+                        p: 1,
+                        force: Complex64::new(0.0, 3.0),
+                        wheel: zero,
+                        rail: Complex64::new(1.0, 0.0),
+                    },
+                ])
+            },
+        )
+        .unwrap();
+        let want = 1e-12 * 0.1 * 10f64.ln();
+        let last = centres.len() - 1;
+        assert!((b[0].roughness_ms / want - 1.0).abs() < SUM_TOL);
+        assert!((b[0].force_ms / (4.0 * want) - 1.0).abs() < SUM_TOL);
+        assert!((b[last].force_ms / (9.0 * want) - 1.0).abs() < SUM_TOL);
+        assert_eq!(b[last].roughness_ms, 0.0);
+        assert_eq!(b[1].force_ms, 0.0);
+        // the rail line is weighted by its own frequency, (2 pi (f + 1 kHz))^2
+        let w2lo = (TWO_PI * (1000.0 + 100.0 / 10f64.powf(0.05))).powi(2);
+        let w2hi = (TWO_PI * (1000.0 + 100.0 * 10f64.powf(0.05))).powi(2);
+        assert!(b[last].rail_velocity_ms > want * w2lo && b[last].rail_velocity_ms < want * w2hi);
+        // parametric lines are binned the same way
+        let l = line_bands(&centres, &[(1000.0, 2.0), (100.0, 1.0), (1e5, 7.0)]);
+        assert_eq!((l[0], l[last]), (1.0, 2.0));
+        assert_eq!(l.iter().sum::<f64>(), 3.0);
+    }
+
     #[test]
     fn fd_band_of_a_flat_transfer_is_the_roughness_band() {
         // S(k) = c / k: the band integral is c ln(10^0.1)
