@@ -363,33 +363,44 @@ pub fn fd_bands_periodic(
         .map(|n| (n as f64 * f_l, 2.0 * d[(n + pb) as usize].norm_sqr()))
         .collect();
     let one = Complex64::new(1.0, 0.0);
-    let bands = fd_bands_sidebands(centres, source, v, f_l, psd, |f| -> Result<_, crate::error::Error> {
-        let s = sideband_response(system, pt, TWO_PI * f, v, &c)?;
-        let pi = s.sidebands() as i64;
-        let lines = (-pi..=pi)
-            .map(|q| {
-                let w = TWO_PI * (f + q as f64 * f_l);
-                let aw = if w < 0.0 {
-                    system.wheel_receptance(-w).conj()
-                } else {
-                    system.wheel_receptance(w)
-                };
-                let dq = s.at(q);
-                // the contact law of row q: rail = delta_q0 - alpha_w D_q - sum_n c_{q-n} D_n
-                let mut rail = if q == 0 { one } else { Complex64::new(0.0, 0.0) } - aw * dq;
-                for n in -pi..=pi {
-                    rail -= c[(q - n + 2 * pi) as usize] * s.at(n);
-                }
-                SidebandLine {
-                    p: q,
-                    force: dq,
-                    wheel: aw * dq,
-                    rail,
-                }
-            })
-            .collect();
-        Ok(lines)
-    })?;
+    let bands = fd_bands_sidebands(
+        centres,
+        source,
+        v,
+        f_l,
+        psd,
+        |f| -> Result<_, crate::error::Error> {
+            let s = sideband_response(system, pt, TWO_PI * f, v, &c)?;
+            let pi = s.sidebands() as i64;
+            let lines = (-pi..=pi)
+                .map(|q| {
+                    let w = TWO_PI * (f + q as f64 * f_l);
+                    let aw = if w < 0.0 {
+                        system.wheel_receptance(-w).conj()
+                    } else {
+                        system.wheel_receptance(w)
+                    };
+                    let dq = s.at(q);
+                    // the contact law of row q: rail = delta_q0 - alpha_w D_q - sum_n c_{q-n} D_n
+                    let mut rail = if q == 0 {
+                        one
+                    } else {
+                        Complex64::new(0.0, 0.0)
+                    } - aw * dq;
+                    for n in -pi..=pi {
+                        rail -= c[(q - n + 2 * pi) as usize] * s.at(n);
+                    }
+                    SidebandLine {
+                        p: q,
+                        force: dq,
+                        wheel: aw * dq,
+                        rail,
+                    }
+                })
+                .collect();
+            Ok(lines)
+        },
+    )?;
     Ok(PeriodicFd {
         bands,
         parametric_force_ms: line_bands(centres, &par),

@@ -174,7 +174,11 @@ fn periodic_bands(
     let w = run.window.clone();
     let (a, b) = (&run.history, &smooth.history);
     let diff = |x: &[f64], y: &[f64]| -> Vec<f64> {
-        x[w.clone()].iter().zip(&y[w.clone()]).map(|(p, q)| p - q).collect()
+        x[w.clone()]
+            .iter()
+            .zip(&y[w.clone()])
+            .map(|(p, q)| p - q)
+            .collect()
     };
     let td = td_bands(
         centres,

@@ -248,6 +248,37 @@ mod tests {
     /// AGM elliptic integrals agree with tabulated values to 1e-15.
     const ELLIPTIC_TOL: f64 = 1e-14;
 
+    /// Near a circle the ellipse's axes differ from the sphere's by about
+    /// the curvature mismatch (here 1e-7) times a factor of order one.
+    const NEAR_CIRCLE_TOL: f64 = 1e-6;
+    /// `Q / delta^1.5` against the 1 N value of `hertz_constant`: rounding
+    /// of the cube root and the power only.
+    const CH_TOL: f64 = 1e-12;
+
+    #[test]
+    fn the_ellipse_is_continuous_into_the_circle_and_swaps_with_the_radii() {
+        let (e, nu, q) = (210e9, 0.3, 70e3);
+        let circle = hertz_ellipse(0.46, 0.46, e, nu, q).unwrap();
+        assert_eq!(circle.along_m, circle.across_m);
+        let near = hertz_ellipse(0.46, 0.46 * (1.0 + 1e-7), e, nu, q).unwrap();
+        for x in [near.along_m, near.across_m] {
+            assert!((x / circle.along_m - 1.0).abs() < NEAR_CIRCLE_TOL, "{x}");
+        }
+        assert!(
+            (near.hertz_constant_n_per_m1_5 / circle.hertz_constant_n_per_m1_5 - 1.0).abs()
+                < NEAR_CIRCLE_TOL
+        );
+        // the major axis lies along the larger radius; swapping the radii swaps the axes
+        let a = hertz_ellipse(0.46, 0.30, e, nu, q).unwrap();
+        let b = hertz_ellipse(0.30, 0.46, e, nu, q).unwrap();
+        assert!(a.along_m > a.across_m);
+        assert_eq!((a.along_m, a.across_m), (b.across_m, b.along_m));
+        // C_H = Q / delta^1.5 at any load, the value of hertz_constant
+        let c = hertz_constant(0.46, 0.30, e, nu).unwrap();
+        assert!((q / a.approach_m.powf(1.5) / c - 1.0).abs() < CH_TOL);
+        assert!((a.hertz_constant_n_per_m1_5 / c - 1.0).abs() < CH_TOL);
+    }
+
     #[test]
     fn elliptic_integrals_known_values() {
         // K(0) = E(0) = pi/2; K(1/sqrt2) = Gamma(1/4)^2 / (4 sqrt(pi))
