@@ -429,7 +429,7 @@ fn spectrum_charts(o: &SpectrumOutcome) -> anyhow::Result<Vec<(String, String)>>
             ],
         ),
         Some(p) => bar_chart_svg(
-            "Contact force, 1/3-octave bands, discrete supports: roughness response (TD: run less smooth run; FD with sidebands) and parametric force",
+            "Contact force, 1/3-octave bands, discrete supports",
             "dB re 1 N",
             &o.centres,
             &[
@@ -438,7 +438,7 @@ fn spectrum_charts(o: &SpectrumOutcome) -> anyhow::Result<Vec<(String, String)>>
                     values: b.force_db.clone(),
                 },
                 BarSeries {
-                    label: "TD roughness response".into(),
+                    label: "TD roughness (run - smooth)".into(),
                     values: p.force_td_roughness_db.clone(),
                 },
                 BarSeries {
@@ -446,7 +446,7 @@ fn spectrum_charts(o: &SpectrumOutcome) -> anyhow::Result<Vec<(String, String)>>
                     values: o.force_fd_db.clone(),
                 },
                 BarSeries {
-                    label: "parametric (FD balance)".into(),
+                    label: "parametric (FD)".into(),
                     values: p.force_fd_parametric_db.clone(),
                 },
             ],
