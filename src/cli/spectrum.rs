@@ -373,32 +373,23 @@ pub fn spectrum_command(
                 "discrete supports: TD roughness response = run less the smooth-rail run; FD with {} sidebands about the parametric state (harmonic balance), M = {}",
                 p.sidebands, p.track_harmonics
             );
-            println!("band [Hz]  roughness [dB re 1 um]  force TD total / TD roughness / FD [dB re 1 N]  parametric TD / FD [dB re 1 N]");
-            for i in 0..o.centres.len() {
-                println!(
-                    "{:9.1}  {:8.2}  {:8.2} {:8.2} {:8.2}  {:8.2} {:8.2}",
-                    o.centres[i],
-                    o.roughness_db[i],
-                    s.bands.force_db[i],
-                    p.force_td_roughness_db[i],
-                    o.force_fd_db[i],
-                    p.force_td_parametric_db[i],
-                    p.force_fd_parametric_db[i]
-                );
-            }
-        }
-        println!("band [Hz]  roughness [dB re 1 um]  force TD / FD [dB re 1 N]  wheel / rail velocity TD [dB re 1e-9 m/s]");
-        for i in 0..o.centres.len() {
-            println!(
-                "{:9.1}  {:8.2}  {:8.2} {:8.2}  {:8.2} {:8.2}",
-                o.centres[i],
-                o.roughness_db[i],
-                s.bands.force_db[i],
-                o.force_fd_db[i],
-                s.bands.wheel_velocity_db[i],
-                s.bands.rail_velocity_db[i]
+            print_table(
+                "force TD total / TD roughness / FD [dB re 1 N]  parametric TD / FD [dB re 1 N]",
+                &o,
+                &[
+                    &[&s.bands.force_db, &p.force_td_roughness_db, &o.force_fd_db],
+                    &[&p.force_td_parametric_db, &p.force_fd_parametric_db],
+                ],
             );
         }
+        print_table(
+            "force TD / FD [dB re 1 N]  wheel / rail velocity TD [dB re 1e-9 m/s]",
+            &o,
+            &[
+                &[&s.bands.force_db, &o.force_fd_db],
+                &[&s.bands.wheel_velocity_db, &s.bands.rail_velocity_db],
+            ],
+        );
         if let Some(dir) = &out {
             println!(
                 "wrote {}/summary.json, time_history.csv, spectrum_*.svg",
@@ -407,6 +398,29 @@ pub fn spectrum_command(
         }
     }
     Ok(())
+}
+
+/// Prints the band table: centre, roughness and the `groups` of columns
+/// (dB; groups two spaces apart, columns one).
+fn print_table(header: &str, o: &SpectrumOutcome, groups: &[&[&Vec<f64>]]) {
+    println!("band [Hz]  roughness [dB re 1 um]  {header}");
+    for i in 0..o.centres.len() {
+        let row: Vec<String> = groups
+            .iter()
+            .map(|g| {
+                g.iter()
+                    .map(|c| format!("{:8.2}", c[i]))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            })
+            .collect();
+        println!(
+            "{:9.1}  {:8.2}  {}",
+            o.centres[i],
+            o.roughness_db[i],
+            row.join("  ")
+        );
+    }
 }
 
 /// The bar charts of `spectrum --out`.

@@ -160,6 +160,20 @@ pub(super) fn spectrum_fd_td_bands(ctx: &Context, spec: &CaseSpec) -> Result<Mea
     )
 }
 
+/// The largest `|TD - FD|` (dB) of `bands` `(f Hz, TD dB, FD dB)` with its
+/// band (Hz), and the list `f Hz +d.dd` of every band's `TD - FD`.
+fn band_distances(bands: &[(f64, f64, f64)]) -> ((f64, f64), String) {
+    let worst = bands
+        .iter()
+        .map(|(f, td, fd)| ((td - fd).abs(), *f))
+        .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
+    let list: Vec<String> = bands
+        .iter()
+        .map(|(f, td, fd)| format!("{f:.0} Hz {:+.2}", td - fd))
+        .collect();
+    (worst, list.join(", "))
+}
+
 /// As [`spectrum_fd_td_bands`] on the discretely supported preset
 /// [`DISCRETE_PRESET`] (its own wheelset, track and contact): the TD
 /// roughness response against the FD with sidebands, with a realisation
@@ -176,21 +190,14 @@ pub(super) fn spectrum_fd_td_bands_discrete(
     cfg.excitation.length_m = (REALISATION_LENGTH_M / bay).round() * bay;
     let system = System::from_config(&cfg)?;
     let bands = td_fd_force_bands(&cfg, &system)?;
-    let worst = bands
-        .iter()
-        .map(|(f, td, fd)| ((td - fd).abs(), *f))
-        .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
-    let list: Vec<String> = bands
-        .iter()
-        .map(|(f, td, fd)| format!("{f:.0} Hz {:+.2}", td - fd))
-        .collect();
+    let (worst, list) = band_distances(&bands);
     m_detail(
         worst.0,
         format!(
             "{DISCRETE_PRESET}, {:.2} m realisation; worst band {:.0} Hz; TD - FD per band (dB): {}",
             cfg.excitation.length_m,
             worst.1,
-            list.join(", ")
+            list
         ),
     )
 }
@@ -204,20 +211,12 @@ pub(super) fn spectrum_full_level_distance(
     let v = arg(spec, "velocity")?;
     let cfg = spectrum_config(&ctx.config, v, 0.0);
     let bands = td_fd_force_bands(&cfg, &ctx.system)?;
-    let worst = bands
-        .iter()
-        .map(|(f, td, fd)| ((td - fd).abs(), *f))
-        .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
-    let list: Vec<String> = bands
-        .iter()
-        .map(|(f, td, fd)| format!("{f:.0} Hz {:+.2}", td - fd))
-        .collect();
+    let (worst, list) = band_distances(&bands);
     m_detail(
         worst.0,
         format!(
             "worst band {:.0} Hz; TD - FD per band (dB): {}",
-            worst.1,
-            list.join(", ")
+            worst.1, list
         ),
     )
 }
