@@ -9,6 +9,7 @@ use rayon::prelude::*;
 use serde_json::json;
 
 use wheelrail::config::Config;
+use wheelrail::excitation::ContactFilter;
 use wheelrail::frequency::contact_resonance_hz;
 use wheelrail::output::{csv_table, ensure_dir, write_atomic};
 use wheelrail::report::plot::{render_heat_map, HeatMap, Series, Style};
@@ -52,6 +53,16 @@ fn resonances(system: &System, map: &GrowthMap) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// The growth model with the contact filter `H_c(k) = |H(k)|` of
+/// `excitation.contact_filter` (none: the model as built, `H_c = 1`).
+pub(super) fn with_filter(model: GrowthModel<'_>, filter: ContactFilter) -> GrowthModel<'_> {
+    if filter == ContactFilter::None {
+        model
+    } else {
+        model.with_contact_filter(Box::new(move |k| filter.amplitude(k)))
+    }
+}
+
 /// `wheelrail growth`.
 pub fn growth_command(
     cfg: Config,
@@ -71,7 +82,9 @@ pub fn growth_command(
             .check_velocity(vi)
             .map_err(|e| e.with_parameter("--velocity"))?;
     }
-    let model = GrowthModel::new(&system, law);
+    let filter = cfg.excitation.filter(&cfg.contact)?;
+    let filter_name = filter.name();
+    let model = with_filter(GrowthModel::new(&system, law), filter);
     let start = Instant::now();
     let map = model.map(&grid.velocities_m_per_s, &grid.wavelengths_m)?;
     let map_time = start.elapsed().as_secs_f64();
@@ -127,7 +140,7 @@ pub fn growth_command(
             "patch_semi_axis_across_m": patch.across_m(),
             "saturation_creepage": law.saturation_creepage(patch.static_load_n()),
             "creep_force_n": law.creep_force(patch.static_load_n()),
-            "contact_filter": "none",
+            "contact_filter": filter_name,
         },
         "track": if f_pp.is_some() { "discrete (bay-averaged rate; range along the bay in growth.csv; no sidebands)" } else { "continuous" },
         "grid": {

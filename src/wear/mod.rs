@@ -22,7 +22,9 @@ pub use growth::{
     GrowthPoint, TrafficGroup,
 };
 pub use law::{HertzPatch, SlipLaw, WearLaw, WearParams};
-pub use section::{wear_pass, PassOutcome, RailSection};
+pub use section::{
+    band_growth_linear, log_growth_fit, wear_pass, wear_pass_filtered, PassOutcome, RailSection,
+};
 
 /// Applies the wear `w` (m, one value per sample) of one passage to the
 /// rail profile `r` (m, the height of the running surface, upwards

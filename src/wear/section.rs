@@ -122,6 +122,148 @@ impl RailSection {
     pub fn harmonic(&self, m: usize) -> Complex64 {
         harmonic(&self.heights, m)
     }
+    /// The section as the contact sees it through the contact filter
+    /// `filter` (the wavenumber `k`, rad/m, to `|H_c(k)|`): every harmonic
+    /// `m` of the samples scaled by `filter(2 pi m / (n h))` (zero phase,
+    /// exact for the periodic section; the mean kept).
+    pub fn filtered(&self, filter: &dyn Fn(f64) -> f64) -> RailSection {
+        let n = self.heights.len();
+        let mut planner = realfft::RealFftPlanner::<f64>::new();
+        let fwd = planner.plan_fft_forward(n);
+        let inv = planner.plan_fft_inverse(n);
+        let mut y = self.heights.clone();
+        let mut spec = fwd.make_output_vec();
+        // the buffers have the plans' sizes: the only error is a wrong length
+        if fwd.process(&mut y, &mut spec).is_err() {
+            return self.clone();
+        }
+        let dk = TWO_PI / self.length_m();
+        for (m, c) in spec.iter_mut().enumerate() {
+            let h = if m == 0 { 1.0 } else { filter(m as f64 * dk) };
+            *c *= h / n as f64;
+        }
+        spec[0].im = 0.0;
+        if n.is_multiple_of(2) {
+            spec[n / 2].im = 0.0;
+        }
+        let mut out = inv.make_output_vec();
+        if inv.process(&mut spec, &mut out).is_err() {
+            return self.clone();
+        }
+        RailSection {
+            spacing: self.spacing,
+            heights: out,
+            shortest: self.shortest,
+        }
+    }
+
+    /// The base-10 1/3-octave wavelength bands of the section, as centres
+    /// of the spatial frequency `1 / lambda` (1/m, the bands of
+    /// [`crate::math::bands`]): from the band of the section length to the
+    /// band of its shortest wavelength of interest, keeping the bands that
+    /// hold at least one harmonic `m / (n h)`, `1 <= m <= n / 2`.
+    pub fn band_centres_per_m(&self) -> Vec<f64> {
+        let length = self.length_m();
+        crate::math::bands::third_octave_centres_hz(1.0 / length, 1.0 / self.shortest)
+            .into_iter()
+            .filter(|&fc| !self.band_harmonics(fc).is_empty())
+            .collect()
+    }
+
+    /// The harmonics `m` (`1 <= m <= n / 2`) of the samples in the band of
+    /// centre `fc` (1/m): `f_lo <= m / (n h) < f_hi`, the edges of
+    /// [`crate::math::bands::third_octave_edges_hz`].
+    pub fn band_harmonics(&self, fc: f64) -> Vec<usize> {
+        let (lo, hi) = crate::math::bands::third_octave_edges_hz(fc);
+        let length = self.length_m();
+        (1..=self.heights.len() / 2)
+            .filter(|&m| {
+                let f = m as f64 / length;
+                f >= lo && f < hi
+            })
+            .collect()
+    }
+
+    /// The mean square (m^2) of the roughness in each band of centre
+    /// `centres` (1/m): the one-sided periodogram of the samples summed over
+    /// the band ([`crate::analysis::bands::band_mean_squares`], the sample
+    /// spacing in place of the time step). Levels:
+    /// [`crate::analysis::bands::level_db`] re
+    /// [`crate::analysis::bands::ROUGHNESS_REF_M`].
+    pub fn band_mean_squares(&self, centres: &[f64]) -> Vec<f64> {
+        let p = crate::analysis::bands::periodogram(&self.heights, self.spacing);
+        crate::analysis::bands::band_mean_squares(&p, centres, |_| 1.0)
+    }
+}
+
+/// The least-squares slope of `ln y` against `x` (per unit of `x`): the
+/// growth per passage of an amplitude `y` sampled after `x` passages.
+/// `None` for fewer than two points, a `y` not finite and positive or all
+/// `x` equal.
+///
+/// ```
+/// let x = [0.0, 100.0, 200.0, 300.0];
+/// let y: Vec<f64> = x.iter().map(|p| 2e-6 * (1e-4 * p).exp()).collect();
+/// let g = wheelrail::wear::section::log_growth_fit(&x, &y).unwrap();
+/// assert!((g - 1e-4).abs() < 1e-15);
+/// ```
+pub fn log_growth_fit(x: &[f64], y: &[f64]) -> Option<f64> {
+    let n = x.len().min(y.len());
+    if n < 2 || y[..n].iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+        return None;
+    }
+    let mx = x[..n].iter().sum::<f64>() / n as f64;
+    let ly: Vec<f64> = y[..n].iter().map(|v| v.ln()).collect();
+    let my = ly.iter().sum::<f64>() / n as f64;
+    let sxx: f64 = x[..n].iter().map(|v| (v - mx) * (v - mx)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let sxy: f64 = x[..n]
+        .iter()
+        .zip(&ly)
+        .map(|(a, b)| (a - mx) * (b - my))
+        .sum();
+    Some(sxy / sxx)
+}
+
+/// The linear prediction of the fitted band growth: each harmonic `m` of
+/// `initial` grows as `|c_m| e^{G_m p}` with `G_m = rate(m)` (per passage,
+/// the linear rate at the wavelength `n h / m`), the band mean square is
+/// `sum |c_m|^2 e^{2 G_m p} / 2` over the band's harmonics, and its root is
+/// fitted over `passes` as [`log_growth_fit`] fits the loop's bands (the
+/// same quantity, so a band of several lines is predicted as the loop
+/// measures it). `None` for a band without harmonics.
+pub fn band_growth_linear(
+    initial: &RailSection,
+    centres: &[f64],
+    rate: &dyn Fn(usize) -> f64,
+    passes: &[f64],
+) -> Vec<Option<f64>> {
+    let p0 = passes.first().copied().unwrap_or(0.0);
+    centres
+        .iter()
+        .map(|&fc| {
+            let ms: Vec<(f64, f64)> = initial
+                .band_harmonics(fc)
+                .into_iter()
+                .map(|m| (initial.harmonic(m).norm_sqr() * 0.5, rate(m)))
+                .collect();
+            if ms.is_empty() {
+                return None;
+            }
+            let y: Vec<f64> = passes
+                .iter()
+                .map(|p| {
+                    ms.iter()
+                        .map(|(a, g)| a * (2.0 * g * (p - p0)).exp())
+                        .sum::<f64>()
+                        .sqrt()
+                })
+                .collect();
+            log_growth_fit(passes, &y)
+        })
+        .collect()
 }
 
 /// `(2 / n) sum_j y_j e^{-i 2 pi m j / n}` (half that for `m = 0`).
@@ -177,12 +319,17 @@ pub struct PassOutcome {
     /// The contact force at the section samples over the last steady
     /// period, N.
     pub force_n: Vec<f64>,
-    /// The wear of one passage at the samples, m.
+    /// The wear of one passage at the samples, m (periodic track: less the
+    /// smooth-rail pattern but for its mean).
     pub wear_m: Vec<f64>,
     /// How far the rail came down in this step, m (`N` times the mean wear).
     pub lowered_m: f64,
     /// Largest change of the roughness in this step, m.
     pub largest_change_m: f64,
+    /// Periodic track: the wear of one passage of the smooth rail (the
+    /// support passing alone) at the samples, m; taken out of `wear_m`
+    /// but for its mean. `None` on a continuous track.
+    pub parametric_wear_m: Option<Vec<f64>>,
 }
 
 /// One step of the wear loop: a time-domain run of `solver` (built once for
@@ -192,6 +339,14 @@ pub struct PassOutcome {
 /// (linear interpolation in time), the wear of one passage
 /// ([`WearLaw::wear_profile`]) and the profile update with the wear of
 /// `passes` passages, `r <- r - N (w - mean w)`.
+///
+/// On a discretely supported track the run also marches the smooth rail
+/// (the parametric state of the support passing, same steps); the wear of
+/// that march, a pattern fixed to the supports whatever the roughness, is
+/// taken out of the roughness change (its mean stays in the lowering): the
+/// loop follows the growth of the roughness present, as the linear rate
+/// does, and reports the smooth-rail wear in
+/// [`PassOutcome::parametric_wear_m`].
 ///
 /// # Errors
 /// [`ParameterError`] naming [`PASSES_PER_STEP`] if the change would
@@ -204,8 +359,30 @@ pub fn wear_pass(
     v: f64,
     passes: f64,
 ) -> Result<PassOutcome, Error> {
+    wear_pass_filtered(solver, law, section, v, passes, None)
+}
+
+/// [`wear_pass`] with the contact filter `filter` (the wavenumber, rad/m,
+/// to `|H_c|`; `None`: no filter): the run is made on
+/// [`RailSection::filtered`] (the roughness the contact sees), the wear
+/// applied to the rail's own profile (docs/model.md §13: `dQ = H_c r /
+/// (...)`).
+///
+/// # Errors
+/// As [`wear_pass`].
+pub fn wear_pass_filtered(
+    solver: &Solver,
+    law: &WearLaw,
+    section: &mut RailSection,
+    v: f64,
+    passes: f64,
+    filter: Option<&dyn Fn(f64) -> f64>,
+) -> Result<PassOutcome, Error> {
     crate::error::positive(PASSES_PER_STEP, passes, "")?;
-    let r = solver.run_excitation(section)?;
+    let r = match filter {
+        Some(f) => solver.run_excitation(&section.filtered(f))?,
+        None => solver.run_excitation(section)?,
+    };
     let h = &r.history;
     let dt = h.dt;
     let length = section.length_m();
@@ -221,21 +398,40 @@ pub fn wear_pass(
     }
     let first = end - per_period;
     let n = section.heights.len();
-    let force: Vec<f64> = (0..n)
-        .map(|j| {
-            // the time in the last period at which the contact is at x_j
-            let x = j as f64 * section.spacing;
-            let x0 = v * first as f64 * dt;
-            let dx = (x - x0).rem_euclid(length);
-            let u = dx / (v * dt);
-            let i = (u.floor() as usize).min(per_period - 1);
-            let f = u - i as f64;
-            let a = h.q[first + i];
-            let b = h.q[(first + i + 1).min(h.q.len() - 1)];
-            a + f * (b - a)
-        })
-        .collect();
-    let wear = law.wear_profile(&force, section.spacing, true);
+    let spacing = section.spacing;
+    // the force at the samples x_j: the time in the last period at which
+    // the contact is at x_j, linear interpolation in time
+    let at_samples = |q: &[f64]| -> Vec<f64> {
+        (0..n)
+            .map(|j| {
+                let x = j as f64 * spacing;
+                let x0 = v * first as f64 * dt;
+                let dx = (x - x0).rem_euclid(length);
+                let u = dx / (v * dt);
+                let i = (u.floor() as usize).min(per_period - 1);
+                let f = u - i as f64;
+                let a = q[(first + i).min(q.len() - 1)];
+                let b = q[(first + i + 1).min(q.len() - 1)];
+                a + f * (b - a)
+            })
+            .collect()
+    };
+    let force = at_samples(&h.q);
+    let mut wear = law.wear_profile(&force, section.spacing, true);
+    // on a periodic track: the wear of the smooth rail under the support
+    // passing (the same march without roughness, same steps), taken out of
+    // the roughness change (its mean stays in the lowering)
+    let parametric = match &r.parametric {
+        Some(par) if par.history.q.len() >= end => {
+            let w0 = law.wear_profile(&at_samples(&par.history.q), section.spacing, true);
+            let m0 = w0.iter().sum::<f64>() / n as f64;
+            for (w, p) in wear.iter_mut().zip(&w0) {
+                *w -= p - m0;
+            }
+            Some(w0)
+        }
+        _ => None,
+    };
     let mean = wear.iter().sum::<f64>() / n as f64;
     let largest = wear
         .iter()
@@ -258,6 +454,7 @@ pub fn wear_pass(
         wear_m: wear,
         lowered_m: lowered,
         largest_change_m: largest,
+        parametric_wear_m: parametric,
     })
 }
 
