@@ -222,3 +222,201 @@ fn one_loop_step_grows_like_the_linear_rate() {
         "loop {g_loop:e}, linear {g:e}"
     );
 }
+
+/// The filter enters the rate once (docs/model.md §13, `G ~ H_w H_c`):
+/// the ratio of the filtered to the unfiltered rate is `|H_c|` to the
+/// rounding of the products.
+const FILTER_TOL: f64 = 1e-12;
+/// `2 J_1(ka)/(ka) = 1 - (ka)^2 / 8 + ...`: at 1 m and a = 6 mm the filter
+/// is 1 within 2e-4.
+const LONG_WAVE_TOL: f64 = 2e-4;
+
+#[test]
+fn the_contact_filter_scales_the_rate() {
+    use wheelrail::excitation::contact_filter::hertz_1d_transfer;
+    let a = 0.006;
+    let cfg = config(
+        "filter",
+        &format!("[excitation]\ncontact_filter = \"hertz_1d\"\ncontact_semi_axis_m = {a}\n"),
+    );
+    let args = |c: Option<&str>| {
+        let mut v = vec![
+            "growth",
+            "--velocity",
+            "50:60:10",
+            "--wavelength",
+            "0.03:1.0:0.97",
+            "--json",
+        ];
+        if let Some(c) = c {
+            v.extend(["--config", c]);
+        }
+        json(&run(&v))
+    };
+    let plain = args(None);
+    let filtered = args(Some(cfg.to_str().unwrap()));
+    assert_eq!(plain["wear_law"]["contact_filter"], "none");
+    assert_eq!(filtered["wear_law"]["contact_filter"], "hertz_1d");
+    let (p, f) = (
+        plain["rows"].as_array().unwrap(),
+        filtered["rows"].as_array().unwrap(),
+    );
+    assert_eq!(p.len(), 4);
+    for (rp, rf) in p.iter().zip(f) {
+        let l = rp["wavelength_m"].as_f64().unwrap();
+        let ka = 2.0 * std::f64::consts::PI / l * a;
+        let h = hertz_1d_transfer(ka).abs();
+        let ratio = rf["growth_rate_per_passage"].as_f64().unwrap()
+            / rp["growth_rate_per_passage"].as_f64().unwrap();
+        assert!((ratio - h).abs() < FILTER_TOL, "{l}: {ratio} vs {h}");
+        if l > 0.5 {
+            assert!((ratio - 1.0).abs() < LONG_WAVE_TOL, "{l}: {ratio}");
+        } else {
+            // a short wavelength is filtered noticeably (ka = 1.26: 0.81)
+            assert!(ratio < 0.85, "{l}: {ratio}");
+        }
+    }
+}
+
+/// Issue 14: the loop's growth per band within 5 % of the largest rate.
+const BAND_TOL: f64 = 0.05;
+
+#[test]
+fn wear_loop_on_a_spectrum_writes_its_bands_and_resumes() {
+    let out = tmp("loop-spectrum");
+    let cfg = config(
+        "loop-spectrum-cfg",
+        "[excitation]\nkind = \"spectrum\"\nlevel_offset_db = -20.0\nlength_m = 0.3\nmin_wavelength_m = 0.04\nmax_wavelength_m = 0.2\n",
+    );
+    let args = |passes: &str| {
+        run(&[
+            "wear-loop",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--passes",
+            passes,
+            "--velocity",
+            "50",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let o = args("20000");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in [
+        "profile.csv",
+        "profiles.csv",
+        "bands.csv",
+        "band_growth.csv",
+        "bands.svg",
+        "wear_loop.json",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let bands = std::fs::read_to_string(out.join("bands.csv")).unwrap();
+    assert!(bands.starts_with("passes,band_"), "{bands}");
+    assert_eq!(bands.lines().count(), 1 + 21);
+    let d: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("wear_loop.json")).unwrap())
+            .unwrap();
+    assert_eq!(d["excitation_kind"], "spectrum");
+    assert_eq!(d["section"]["length_m"].as_f64(), Some(0.3));
+    let bg = d["band_growth"].as_array().unwrap();
+    let best = bg
+        .iter()
+        .filter_map(|b| Some((b["growth_rate_per_passage_linear"].as_f64()?, b)))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap();
+    assert!(best.0 > 0.0, "nothing grows: {bg:?}");
+    let fit = best.1["growth_rate_per_passage_fitted"].as_f64().unwrap();
+    assert!(
+        (fit - best.0).abs() < BAND_TOL * best.0,
+        "band {}: loop {fit:e}, linear {:e}",
+        best.1["band_wavelength_mm"],
+        best.0
+    );
+    let csv = std::fs::read_to_string(out.join("band_growth.csv")).unwrap();
+    assert!(csv.starts_with("band_wavelength_mm,"));
+    // resumed: 20000 done, 10 more steps of 2000
+    let o = args("40000");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bands = std::fs::read_to_string(out.join("bands.csv")).unwrap();
+    assert_eq!(bands.lines().count(), 1 + 31);
+    let profiles = std::fs::read_to_string(out.join("profiles.csv")).unwrap();
+    assert_eq!(
+        profiles.lines().count(),
+        1 + 31 * d["section"]["samples"].as_u64().unwrap() as usize
+    );
+}
+
+#[test]
+fn a_loop_beyond_its_bound_stops_with_one_line() {
+    // 1e12 passes: at most 0.1 of the rms per step allows ~1e5 passes per
+    // step, far more steps than one invocation runs
+    let o = run(&["wear-loop", "--passes", "1e12", "--velocity", "50"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("stopped") && err.contains("bound on the change per step"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_loop_on_the_discrete_track_needs_whole_bays() {
+    let cfg = config(
+        "loop-bays",
+        "[track]\nsupport = \"discrete\"\nsupport_spacing_m = 0.65\n[excitation]\nkind = \"spectrum\"\nlength_m = 0.5\nmin_wavelength_m = 0.04\nmax_wavelength_m = 0.2\n",
+    );
+    let o = run(&[
+        "wear-loop",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--passes",
+        "100",
+        "--velocity",
+        "50",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("whole number of support spacings"), "{err}");
+}
+
+/// The registry's wear-loop cases (labelled `wear-loop`): the quick ones
+/// (about 10 s), all behind `--ignored`.
+fn wear_loop_cases(quick: bool) {
+    use wheelrail::config::Config;
+    use wheelrail::validation::{expand, registry, run_cases, Context};
+    let specs: Vec<_> = registry()
+        .unwrap()
+        .into_iter()
+        .filter(|s| s.labels.iter().any(|l| l == "wear-loop"))
+        .collect();
+    let cases = expand(&specs, quick);
+    assert!(cases.len() >= 2);
+    let mut ctx = Context::new(&Config::default(), quick).unwrap();
+    let results = run_cases(&mut ctx, &cases).unwrap();
+    let mut failed = Vec::new();
+    for r in &results {
+        println!(
+            "{}: got {:e} expected {:e} pass {} ({})",
+            r.name, r.got, r.expected, r.pass, r.detail
+        );
+        if !r.pass {
+            failed.push(r.name.clone());
+        }
+    }
+    assert!(failed.is_empty(), "failed: {failed:?}");
+}
+
+#[test]
+fn quick_wear_loop_cases_pass() {
+    wear_loop_cases(true);
+}
+
+#[test]
+#[ignore]
+fn all_wear_loop_cases_pass() {
+    wear_loop_cases(false);
+}

@@ -192,6 +192,8 @@ pub const EVALUATORS: &[Evaluator] = &[
         "wear_pinned_pinned_wavelength",
         wear::wear_pinned_pinned_wavelength,
     ),
+    ev("wear_loop_bands_slab", wear::wear_loop_bands_slab),
+    ev("wear_loop_bands_discrete", wear::wear_loop_bands_discrete),
     ev("spectrum_fd_td_bands", excitation::spectrum_fd_td_bands),
     ev(
         "spectrum_full_level_distance",

@@ -368,3 +368,113 @@ pub(super) fn wear_pinned_pinned_wavelength(
         ),
     )
 }
+
+/// The wear loop against the linear rate per band: a random profile of the
+/// ISO 3095 spectrum (20 dB down: the linear range) on a section of one bay
+/// (0.65 m) with the case's shortest and longest wavelengths, passed
+/// `steps` times at the case's velocity, each step standing for
+/// `passes / steps` passages ([`crate::wear::wear_pass`]); the growth per
+/// band fitted over the steps ([`crate::wear::log_growth_fit`]) against the
+/// linear prediction of the same fit ([`crate::wear::band_growth_linear`]).
+/// Measured: `|fit - linear| / G_max` at the fastest-growing band, `G_max`
+/// its linear rate (the largest of the bands).
+fn loop_band_growth(cfg: &mut Config, spec: &CaseSpec, what: &str) -> Result<Measured, Error> {
+    use crate::config::ExcitationKind;
+    use crate::wear::{band_growth_linear, log_growth_fit, wear_pass, RailSection};
+    let v = arg(spec, "velocity")?;
+    let passes = arg(spec, "passes")?;
+    let steps = arg(spec, "steps")? as usize;
+    let e = &mut cfg.excitation;
+    e.kind = ExcitationKind::Spectrum;
+    e.spectrum = "iso3095_2013".into();
+    e.level_offset_db = -20.0;
+    e.length_m = 0.65;
+    e.min_wavelength_m = arg(spec, "min_wavelength")?;
+    e.max_wavelength_m = arg(spec, "max_wavelength")?;
+    let system = System::from_config(cfg)?;
+    let law = cfg.wear.law(&cfg.contact)?;
+    let profile = cfg.excitation.random_profile(&cfg.contact)?;
+    // one period of the realisation, 16 samples per shortest wavelength
+    let (length, x0) = (profile.length(), profile.lead_in());
+    let shortest = crate::excitation::Excitation::shortest_wavelength(&profile);
+    let n = 2 * ((length / shortest * 8.0).ceil() as usize);
+    let h = length / n as f64;
+    let heights = (0..n)
+        .map(|j| crate::excitation::Excitation::roughness(&profile, x0 + j as f64 * h))
+        .collect();
+    let initial = RailSection::new(h, heights, shortest)?;
+    let mut s = RunSettings::from_config(cfg);
+    s.velocity = v;
+    let solver = Solver::new(&system, s.resolve_for(&system, &initial)?)?;
+    let centres = initial.band_centres_per_m();
+    let mut section = initial.clone();
+    let mut xs = vec![0.0];
+    let mut ms = vec![section.band_mean_squares(&centres)];
+    let per = passes / steps as f64;
+    for i in 1..=steps {
+        wear_pass(&solver, &law, &mut section, v, per)?;
+        xs.push(per * i as f64);
+        ms.push(section.band_mean_squares(&centres));
+    }
+    let model = GrowthModel::new(&system, law);
+    let mut bins = Vec::new();
+    for &fc in &centres {
+        bins.extend(initial.band_harmonics(fc));
+    }
+    let ls: Vec<f64> = bins.iter().map(|&m| length / m as f64).collect();
+    let rates = model.velocity_row(v, &ls)?;
+    let rate = |m: usize| {
+        bins.iter()
+            .position(|&b| b == m)
+            .map(|i| rates[i].growth_rate_per_passage)
+            .unwrap_or(f64::NAN)
+    };
+    let linear = band_growth_linear(&initial, &centres, &rate, &xs);
+    // the bands of the realisation (the others hold only what the wear of
+    // these puts into them)
+    let (lo, hi) = (1.0 / e_max(cfg), 1.0 / shortest);
+    let mut best: Option<(usize, f64)> = None;
+    for (b, &fc) in centres.iter().enumerate() {
+        if fc < lo || fc > hi {
+            continue;
+        }
+        if let Some(g) = linear[b] {
+            if best.is_none_or(|(_, gb)| g > gb) {
+                best = Some((b, g));
+            }
+        }
+    }
+    let Some((b, g_max)) = best.filter(|(_, g)| *g > 0.0) else {
+        return Err(NumericalError::CheckFailed {
+            what: "wear loop bands",
+            detail: format!("{what}: no band of the realisation grows at {v} m/s"),
+        }
+        .into());
+    };
+    let amps: Vec<f64> = ms.iter().map(|m| m[b].sqrt()).collect();
+    let fit = log_growth_fit(&xs, &amps).unwrap_or(f64::NAN);
+    m_detail(
+        (fit - g_max).abs() / g_max,
+        format!(
+            "{what} at {v} m/s, {passes} passages in {steps} steps on a 0.65 m section ({n} samples): fastest-growing band {:.1} mm, loop {fit:.4e}, linear {g_max:.4e} per passage",
+            1e3 / centres[b]
+        ),
+    )
+}
+
+/// The longest wavelength of the realisation, m.
+fn e_max(cfg: &Config) -> f64 {
+    cfg.excitation.max_wavelength_m
+}
+
+/// [`loop_band_growth`] on the slab track.
+pub(super) fn wear_loop_bands_slab(ctx: &Context, spec: &CaseSpec) -> Result<Measured, Error> {
+    let mut cfg = continuous_config(ctx);
+    loop_band_growth(&mut cfg, spec, "slab")
+}
+
+/// [`loop_band_growth`] on the `slab-discrete` preset.
+pub(super) fn wear_loop_bands_discrete(ctx: &Context, spec: &CaseSpec) -> Result<Measured, Error> {
+    let mut cfg = discrete_config(ctx, "slab-discrete")?;
+    loop_band_growth(&mut cfg, spec, "slab-discrete")
+}
