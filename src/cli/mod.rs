@@ -131,8 +131,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// The non-linear wear loop on a periodic rail section (continuous track,
-    /// docs/model.md §13); resumable with --out.
+    /// The non-linear wear loop on a periodic rail section (continuous or
+    /// discrete track, docs/model.md §13); resumable with --out.
     WearLoop {
         /// Configuration file (may name only the keys it changes).
         #[arg(long, value_name = "FILE")]
@@ -143,7 +143,7 @@ enum Command {
         /// Velocity, m/s.
         #[arg(long, value_name = "V", allow_hyphen_values = true)]
         velocity: String,
-        /// Write profile.csv, wear_loop.json and the resumable state here.
+        /// Write profile.csv, profiles.csv, bands.csv, bands.svg, band_growth.csv, wear_loop.json and the resumable state here.
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
