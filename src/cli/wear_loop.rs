@@ -154,6 +154,12 @@ fn initial_section(cfg: &Config, system: &System) -> anyhow::Result<(RailSection
     Ok((RailSection::new(h, heights, shortest)?, None))
 }
 
+/// A band of initial mean square `ms` below [`EMPTY_BAND_RATIO`] of the
+/// largest `largest` (or not a number).
+fn empty_band(ms: f64, largest: f64) -> bool {
+    ms.partial_cmp(&(EMPTY_BAND_RATIO * largest)) != Some(std::cmp::Ordering::Greater)
+}
+
 fn rms(y: &[f64]) -> f64 {
     (y.iter().map(|x| x * x).sum::<f64>() / y.len().max(1) as f64).sqrt()
 }
@@ -225,7 +231,7 @@ pub fn wear_loop_command(
     let mut s = RunSettings::from_config(&cfg);
     s.velocity = v;
     let solver = Solver::new(&system, s.resolve_for(&system, &section)?)?;
-    let model = super::growth::with_filter(GrowthModel::new(&system, law.clone()), filter);
+    let model = super::growth::with_filter(GrowthModel::new(&system, law), filter);
     let amplitude = |sec: &RailSection| match harmonic_index {
         Some(m) => sec.harmonic(m).norm(),
         None => rms(sec.heights()),
@@ -346,7 +352,7 @@ pub fn wear_loop_command(
         .iter()
         .enumerate()
         .map(|(b, &fc)| {
-            let empty = !(first[b] > EMPTY_BAND_RATIO * largest);
+            let empty = empty_band(first[b], largest);
             let amps: Vec<f64> = band_rows
                 .iter()
                 .map(|r| r.mean_squares_m2[b].sqrt())
@@ -534,7 +540,7 @@ fn spectrogram(centres: &[f64], rows: &[BandRow]) -> anyhow::Result<String> {
     for (j, &b) in order.iter().enumerate() {
         for (i, r) in rows.iter().enumerate() {
             let l = level_db(r.mean_squares_m2[b], ROUGHNESS_REF_M);
-            let empty = !(first[b] > EMPTY_BAND_RATIO * largest);
+            let empty = empty_band(first[b], largest);
             values[j * nx + i] = if l.is_finite() && !empty { l } else { f64::NAN };
         }
     }
