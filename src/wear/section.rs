@@ -202,7 +202,7 @@ impl RailSection {
 /// `x` equal.
 ///
 /// ```
-/// let x = [0.0, 100.0, 200.0, 300.0];
+/// let x = [0.0f64, 100.0, 200.0, 300.0];
 /// let y: Vec<f64> = x.iter().map(|p| 2e-6 * (1e-4 * p).exp()).collect();
 /// let g = wheelrail::wear::section::log_growth_fit(&x, &y).unwrap();
 /// assert!((g - 1e-4).abs() < 1e-15);
