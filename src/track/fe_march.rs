@@ -175,14 +175,7 @@ impl FiniteElementMarch {
         let (a0, a1) = (4.0 / (dt * dt), 2.0 / dt);
         let (d, nw) = self.fe.point(x)?;
         self.u_pred.iter_mut().for_each(|v| *v = 0.0);
-        for i in 0..self.u.len() {
-            self.tmp[i] = a0 * self.u[i] + (4.0 / dt) * self.vel[i] + self.acc[i];
-        }
-        band_mul_add(&self.m, &self.tmp, &mut self.u_pred);
-        for i in 0..self.u.len() {
-            self.tmp[i] = a1 * self.u[i] + self.vel[i];
-        }
-        band_mul_add(&self.c, &self.tmp, &mut self.u_pred);
+        self.rhs_add_history(a0, a1);
         solve(&self.keff, &mut self.u_pred);
         self.u_unit.iter_mut().for_each(|v| *v = 0.0);
         for i in 0..4 {
@@ -192,6 +185,40 @@ impl FiniteElementMarch {
         let z = (0..4).map(|i| nw[i] * self.u_pred[d[i]]).sum();
         let c = (0..4).map(|i| nw[i] * self.u_unit[d[i]]).sum();
         Ok((z, c))
+    }
+
+    /// One step with a prescribed force `q` (N) at `x` (m): returns the
+    /// deflection there, m (one solve; [`Self::predict`] and
+    /// [`Self::commit`] when the force depends on the deflection).
+    ///
+    /// # Errors
+    /// [`ParameterError`] for `x` outside the rail.
+    pub fn advance(&mut self, x: f64, q: f64) -> Result<f64, Error> {
+        let dt = self.dt;
+        let (a0, a1) = (4.0 / (dt * dt), 2.0 / dt);
+        let (d, nw) = self.fe.point(x)?;
+        self.u_pred.iter_mut().for_each(|v| *v = 0.0);
+        for i in 0..4 {
+            self.u_pred[d[i]] += q * nw[i];
+        }
+        self.rhs_add_history(a0, a1);
+        solve(&self.keff, &mut self.u_pred);
+        self.u_unit.iter_mut().for_each(|v| *v = 0.0);
+        self.commit(0.0);
+        Ok((0..4).map(|i| nw[i] * self.u[d[i]]).sum())
+    }
+
+    /// Adds `M (a0 u + (4/dt) v + a) + C (a1 u + v)` to `u_pred`.
+    fn rhs_add_history(&mut self, a0: f64, a1: f64) {
+        let dt = self.dt;
+        for i in 0..self.u.len() {
+            self.tmp[i] = a0 * self.u[i] + (4.0 / dt) * self.vel[i] + self.acc[i];
+        }
+        band_mul_add(&self.m, &self.tmp, &mut self.u_pred);
+        for i in 0..self.u.len() {
+            self.tmp[i] = a1 * self.u[i] + self.vel[i];
+        }
+        band_mul_add(&self.c, &self.tmp, &mut self.u_pred);
     }
 
     /// Completes the predicted step with its force `q` (N).

@@ -404,63 +404,10 @@ impl FiniteElementTrack {
         let x_end = run.window_bays as f64 * l;
         self.locate(run.start_m)?;
         self.locate(x_end)?;
-        let n = self.n_dof;
-        let width = 2 * BAND + 1;
-        let idx = |i: usize, j: usize| i * width + (j + BAND - i);
-        let (kk, cc, mm) = self.assemble_real();
-        let a0 = 4.0 / (dt * dt);
-        let a1 = 2.0 / dt;
-        let mut keff: Vec<f64> = (0..kk.len())
-            .map(|i| kk[i] + a1 * cc[i] + a0 * mm[i])
-            .collect();
-        // LU without pivoting (symmetric positive definite)
-        for k in 0..n {
-            let piv = keff[idx(k, k)];
-            if piv <= 0.0 {
-                return Err(NumericalError::CheckFailed {
-                    what: "finite-element moving run",
-                    detail: format!("pivot {piv} at DOF {k}"),
-                }
-                .into());
-            }
-            let hi = (k + BAND).min(n - 1);
-            for i in (k + 1)..=hi {
-                let fac = keff[idx(i, k)] / piv;
-                keff[idx(i, k)] = fac;
-                for j in (k + 1)..=hi {
-                    let v = keff[idx(k, j)];
-                    keff[idx(i, j)] -= fac * v;
-                }
-            }
-        }
-        let solve = |b: &mut [Complex64]| {
-            for k in 0..n {
-                let hi = (k + BAND).min(n - 1);
-                let bk = b[k];
-                for i in (k + 1)..=hi {
-                    b[i] -= keff[idx(i, k)] * bk;
-                }
-            }
-            for k in (0..n).rev() {
-                let hi = (k + BAND).min(n - 1);
-                let mut s = b[k];
-                for j in (k + 1)..=hi {
-                    s -= keff[idx(k, j)] * b[j];
-                }
-                b[k] = s / keff[idx(k, k)];
-            }
-        };
-        let band_mul = |a: &[f64], x: &[Complex64], y: &mut [Complex64], scale: f64| {
-            for i in 0..n {
-                let lo = i.saturating_sub(BAND);
-                let hi = (i + BAND).min(n - 1);
-                let mut s = ZERO;
-                for j in lo..=hi {
-                    s += a[idx(i, j)] * x[j];
-                }
-                y[i] += scale * s;
-            }
-        };
+        // the load is complex, the matrices real: one real march for each
+        // part of the load
+        let mut re = super::fe_march::FiniteElementMarch::new(self, dt)?;
+        let mut im = re.clone();
         let t0 = run.start_m / v;
         let t_ramp = run.ramp_m / v;
         let t_end = x_end / v;
@@ -479,42 +426,17 @@ impl FiniteElementTrack {
             };
             r * Complex64::from_polar(1.0, omega * t)
         };
-        let mut u = vec![ZERO; n];
-        let mut vel = vec![ZERO; n];
-        let mut acc = vec![ZERO; n];
-        let mut rhs = vec![ZERO; n];
-        let mut tmp = vec![ZERO; n];
         let window = per_bay * run.window_bays;
         let mut z = Vec::with_capacity(window + 1);
         let total = (n_before + window).max(steps);
         for step in 1..=total {
             let t = t_start + step as f64 * dt;
-            rhs.iter_mut().for_each(|x| *x = ZERO);
-            let (e, xi) = self.locate(v * t)?;
-            let (nw, _, _) = shape(xi, self.h, self.phi);
-            let d = self.element_dofs(e);
+            let x = v * t;
             let f = load(t);
-            for i in 0..4 {
-                rhs[d[i]] += f * nw[i];
-            }
-            for i in 0..n {
-                tmp[i] = a0 * u[i] + (4.0 / dt) * vel[i] + acc[i];
-            }
-            band_mul(&mm, &tmp, &mut rhs, 1.0);
-            for i in 0..n {
-                tmp[i] = a1 * u[i] + vel[i];
-            }
-            band_mul(&cc, &tmp, &mut rhs, 1.0);
-            solve(&mut rhs);
-            for i in 0..n {
-                let a_new = a0 * (rhs[i] - u[i]) - (4.0 / dt) * vel[i] - acc[i];
-                vel[i] += 0.5 * dt * (acc[i] + a_new);
-                acc[i] = a_new;
-                u[i] = rhs[i];
-            }
+            let zr = re.advance(x, f.re)?;
+            let zi = im.advance(x, f.im)?;
             if step >= n_before && step < n_before + window {
-                let zt: Complex64 = (0..4).map(|i| nw[i] * u[d[i]]).sum();
-                z.push(zt * Complex64::from_polar(1.0, -omega * t));
+                z.push(Complex64::new(zr, zi) * Complex64::from_polar(1.0, -omega * t));
             }
             if step >= n_before + window {
                 break;
