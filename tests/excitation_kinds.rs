@@ -6,28 +6,10 @@
 
 use wheelrail::config::{Config, ExcitationKind};
 
-use wheelrail::validation::{expand, registry, run_cases, Context};
+mod common;
 
 fn excitation_cases(quick: bool) {
-    let specs: Vec<_> = registry()
-        .unwrap()
-        .into_iter()
-        .filter(|s| s.labels.iter().any(|l| l == "excitation"))
-        .collect();
-    let cases = expand(&specs, quick);
-    let mut ctx = Context::new(&Config::default(), quick).unwrap();
-    let results = run_cases(&mut ctx, &cases).unwrap();
-    let mut failed = Vec::new();
-    for r in &results {
-        println!(
-            "{}: got {:e} expected {:e} pass {} ({})",
-            r.name, r.got, r.expected, r.pass, r.detail
-        );
-        if !r.pass {
-            failed.push(r.name.clone());
-        }
-    }
-    assert!(failed.is_empty(), "failed: {failed:?}");
+    common::registry_cases_pass("excitation", quick);
 }
 
 /// The quick excitation cases (a few seconds).

@@ -2,6 +2,8 @@
 //! `wheelrail growth --json` and its files, the limits of the wear law
 //! through the command, a traffic mix, bad input, and the cost of the map.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
@@ -386,28 +388,7 @@ fn a_loop_on_the_discrete_track_needs_whole_bays() {
 /// The registry's wear-loop cases (labelled `wear-loop`): the quick ones
 /// (about 10 s), all behind `--ignored`.
 fn wear_loop_cases(quick: bool) {
-    use wheelrail::config::Config;
-    use wheelrail::validation::{expand, registry, run_cases, Context};
-    let specs: Vec<_> = registry()
-        .unwrap()
-        .into_iter()
-        .filter(|s| s.labels.iter().any(|l| l == "wear-loop"))
-        .collect();
-    let cases = expand(&specs, quick);
-    assert!(cases.len() >= 2);
-    let mut ctx = Context::new(&Config::default(), quick).unwrap();
-    let results = run_cases(&mut ctx, &cases).unwrap();
-    let mut failed = Vec::new();
-    for r in &results {
-        println!(
-            "{}: got {:e} expected {:e} pass {} ({})",
-            r.name, r.got, r.expected, r.pass, r.detail
-        );
-        if !r.pass {
-            failed.push(r.name.clone());
-        }
-    }
-    assert!(failed.is_empty(), "failed: {failed:?}");
+    common::registry_cases_pass("wear-loop", quick);
 }
 
 #[test]

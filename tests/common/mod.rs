@@ -150,3 +150,30 @@ pub fn config_text_with(path: &str, body: Option<usize>, value: f64) -> String {
     }
     toml::to_string(&table).unwrap()
 }
+
+/// Runs every registry case carrying `label` (the quick subset or all) on
+/// the defaults, prints each result and fails naming the failed cases.
+pub fn registry_cases_pass(label: &str, quick: bool) {
+    use wheelrail::config::Config;
+    use wheelrail::validation::{expand, registry, run_cases, Context};
+    let specs: Vec<_> = registry()
+        .unwrap()
+        .into_iter()
+        .filter(|s| s.labels.iter().any(|l| l == label))
+        .collect();
+    let cases = expand(&specs, quick);
+    assert!(!cases.is_empty(), "no case labelled {label}");
+    let mut ctx = Context::new(&Config::default(), quick).unwrap();
+    let results = run_cases(&mut ctx, &cases).unwrap();
+    let mut failed = Vec::new();
+    for r in &results {
+        println!(
+            "{}: got {:e} expected {:e} pass {} ({})",
+            r.name, r.got, r.expected, r.pass, r.detail
+        );
+        if !r.pass {
+            failed.push(r.name.clone());
+        }
+    }
+    assert!(failed.is_empty(), "failed: {failed:?}");
+}
