@@ -7,6 +7,7 @@
 use std::f64::consts::PI;
 
 use wheelrail::config::Config;
+use wheelrail::green::periodic::HarmonicsEvaluation;
 use wheelrail::green::{GreenOptions, PeriodicGreen};
 use wheelrail::system::System;
 use wheelrail::time_domain::RunSettings;
@@ -31,6 +32,63 @@ fn kernel_weights_sum_to_the_quasi_static_harmonics() {
     }
     // g_0 is real
     assert!(g.weights(0).iter().all(|w| w.im == 0.0));
+}
+
+/// The kernels from the grid evaluation of the harmonics (warm-started
+/// quadratures) and from one quadrature per frequency (the reference) may
+/// differ by the quadrature's error (3.5e-7 of `alpha_0` measured, 1e-5
+/// estimated) and by the high-frequency interpolant's
+/// (`PERIODIC_INTERPOLATION_TOLERANCE` = 1e-5 of `alpha_0`); as weights, at
+/// most this fraction of the largest weight of `g_0` (measured: see the
+/// test's message).
+const GRID_KERNEL_REL: f64 = 1e-5;
+
+/// The grid and the per-frequency evaluation give the same kernels within
+/// [`GRID_KERNEL_REL`], on the run's own time step and length at 84 m/s,
+/// `M = 8`, on `slab-discrete`; the grid is faster.
+#[test]
+fn grid_kernels_agree_with_the_per_frequency_kernels() {
+    let mut cfg = Config::preset("slab-discrete").unwrap();
+    cfg.solver.track_harmonics = Some(8.0);
+    let sys = System::from_config(&cfg).unwrap();
+    let run = RunSettings::from_config(&cfg).resolve(&sys).unwrap();
+    let m = 8;
+    let build = |how| {
+        let t = std::time::Instant::now();
+        let g = PeriodicGreen::with_evaluation(
+            sys.track(),
+            run.velocity,
+            run.dt,
+            run.steps,
+            m,
+            &GreenOptions::default(),
+            how,
+        )
+        .unwrap();
+        (g, t.elapsed().as_secs_f64())
+    };
+    let (grid, t_grid) = build(HarmonicsEvaluation::Grid);
+    let (reference, t_ref) = build(HarmonicsEvaluation::PerFrequency);
+    let peak = reference
+        .weights(0)
+        .iter()
+        .map(|w| w.norm())
+        .fold(0.0, f64::max);
+    let mut worst: f64 = 0.0;
+    for p in -(m as i64)..=(m as i64) {
+        for (a, b) in grid.weights(p).iter().zip(reference.weights(p)) {
+            worst = worst.max((a - b).norm() / peak);
+        }
+    }
+    eprintln!(
+        "grid vs per-frequency kernels: {worst:e} of the peak weight; grid {t_grid:.3} s \
+         ({} evaluations), per frequency {t_ref:.3} s ({})",
+        grid.diagnostics().harmonic_evaluations,
+        reference.diagnostics().harmonic_evaluations
+    );
+    assert!(worst <= GRID_KERNEL_REL, "{worst:e}");
+    assert!(worst > 0.0, "the two evaluations are not independent");
+    assert_eq!(grid.weights(0).len(), reference.weights(0).len());
 }
 
 /// The discrete track with the per-length values fixed tends to the

@@ -209,6 +209,15 @@ fn validate_kernel(kernel: &[f64], capacity: usize) -> Result<(), ConvolutionErr
 
 /// `sum_i a[i] * b[i]` with four partial sums (fixed order, hence deterministic).
 #[inline]
+/// The support `S` of the kernel `g` as the engines see it: `g[k] = 0` for `S <= k < g.len()`,
+/// `k >= 1` (`g[0]` is never used); 0 if `g[1..]` vanishes.
+fn support(g: &[f64]) -> usize {
+    g.iter()
+        .skip(1)
+        .rposition(|&x| x != 0.0)
+        .map_or(0, |i| i + 2)
+}
+
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
@@ -358,6 +367,10 @@ struct Level {
     spectra_re: Vec<f64>,
     /// Imaginary parts of `G_{l,d}`, same layout as `spectra_re`.
     spectra_im: Vec<f64>,
+    /// The `d` whose kernel segment is not identically zero: `1..=live` (the kernel vanishes
+    /// from its support on, so `G_{l,d} = 0` for `(d - 1) L >= support`; only these are stored
+    /// and accumulated).
+    live: usize,
     /// Forward real FFT of length `2 L_l`.
     forward: Arc<dyn RealToComplex<f64>>,
     /// Inverse real FFT of length `2 L_l`.
@@ -378,6 +391,9 @@ pub struct FastConvolutionPlan {
     base: usize,
     /// `[g[base-1], g[base-2], ..., g[1]]` (length `base - 1`) for the in-block direct sums.
     head_rev: Vec<f64>,
+    /// Short-support plan ([`Self::with_short_direct`]): no levels, `base` is the support and
+    /// every `h[n]` is the direct sum over it.
+    short: bool,
     levels: Vec<Level>,
     /// Largest sub-block size (0 if there are no levels).
     max_block: usize,
@@ -406,6 +422,44 @@ impl FastConvolutionPlan {
         Self::with_parameters(kernel, capacity, DEFAULT_BASE_BLOCK, DEFAULT_RADIX)
     }
 
+    /// As [`new`](Self::new), except that a kernel vanishing from `max_support` on
+    /// (`g[k] = 0` for `max_support <= k < capacity`) gets no FFT levels: every `h[n]` is then
+    /// the direct sum over the kernel's support `S`, `O(S)` operations per step (cheaper than
+    /// the FFT levels for a short kernel). Results agree with [`new`](Self::new)'s up to
+    /// rounding (not bit for bit: the sums are ordered differently).
+    ///
+    /// See [`new`](Self::new) for the kernel requirements.
+    pub fn with_short_direct(
+        kernel: &[f64],
+        capacity: usize,
+        max_support: usize,
+    ) -> Result<Self, ConvolutionError> {
+        validate_kernel(kernel, capacity)?;
+        let g = &kernel[..capacity];
+        let support = support(g);
+        if support > max_support {
+            return Self::new(kernel, capacity);
+        }
+        let base = support.max(1);
+        Ok(Self {
+            capacity,
+            base_block: DEFAULT_BASE_BLOCK,
+            radix: DEFAULT_RADIX,
+            base,
+            head_rev: g[1..base].iter().rev().copied().collect(),
+            short: true,
+            levels: Vec::new(),
+            max_block: 0,
+            scratch_len: 0,
+        })
+    }
+
+    /// Whether the engines sum every `h[n]` directly over a short kernel support
+    /// ([`with_short_direct`](Self::with_short_direct)).
+    pub fn is_short(&self) -> bool {
+        self.short
+    }
+
     /// Plan with base-block size `base_block = B >= 1` (steps summed directly inside a block)
     /// and radix `radix = r >= 2` (`L_{l+1} = r L_l`). Any values are exact; powers of two are
     /// fastest. Cost per run is about `N (B/2 + sum_l [c log2(2 L_l) + r_l / 2])` operations.
@@ -427,6 +481,7 @@ impl FastConvolutionPlan {
         let g = &kernel[..capacity];
         let base = base_block.min(capacity);
         let head_rev: Vec<f64> = g[1..base].iter().rev().copied().collect();
+        let support = support(g);
 
         let mut levels = Vec::new();
         // FFT lengths planned so far (the plans depend on the sequence)
@@ -438,7 +493,7 @@ impl FastConvolutionPlan {
                 _ => (capacity.div_ceil(block), true),
             };
             lengths.push(2 * block);
-            levels.push(Self::build_level(g, block, level_radix, &lengths)?);
+            levels.push(Self::build_level(g, block, level_radix, support, &lengths)?);
             if top {
                 break;
             }
@@ -456,19 +511,23 @@ impl FastConvolutionPlan {
             radix,
             base,
             head_rev,
+            short: false,
             levels,
             max_block,
             scratch_len,
         })
     }
 
-    /// Builds level data: FFT plans of length `2L` and `G_{l,d}`, `d = 1..radix`.
+    /// Builds level data: FFT plans of length `2L` and `G_{l,d}`, `d = 1..radix`, those not
+    /// identically zero (`(d - 1) L < support`, `g[k] = 0` for `k >= support`).
     fn build_level(
         g: &[f64],
         block: usize,
         radix: usize,
+        support: usize,
         lengths: &[usize],
     ) -> Result<Level, ConvolutionError> {
+        let live = (radix - 1).min(support.div_ceil(block));
         let len = 2 * block;
         let forward = real_fft_forward_after(lengths);
         let inverse = real_fft_inverse_after(lengths);
@@ -477,9 +536,9 @@ impl FastConvolutionPlan {
         let width = block + 1;
         let scale = 1.0 / len as f64;
         let mut spectrum = vec![Complex::new(0.0, 0.0); width];
-        let mut spectra_re = Vec::with_capacity((radix - 1) * width);
-        let mut spectra_im = Vec::with_capacity((radix - 1) * width);
-        for i in 0..radix - 1 {
+        let mut spectra_re = Vec::with_capacity(live * width);
+        let mut spectra_im = Vec::with_capacity(live * width);
+        for i in 0..live {
             let d = i + 1;
             let start = (d - 1) * block;
             // segment[m] = g[start + m] for 1 <= start + m < N, else 0 (g[0] is never used).
@@ -500,6 +559,7 @@ impl FastConvolutionPlan {
             radix,
             spectra_re,
             spectra_im,
+            live,
             forward,
             inverse,
         })
@@ -631,7 +691,8 @@ impl<'a> FastConvolution<'a> {
         let parent_start = (a - a_local) * l;
         // Siblings of this parent that start before N.
         let siblings = r.min((plan.capacity - parent_start).div_ceil(l));
-        if a_local + 1 >= siblings {
+        if a_local + 1 >= siblings || level.live == 0 {
+            // no later sibling, or a kernel that vanishes at this level: nothing to add
             return Ok(());
         }
         let Self {
@@ -659,7 +720,8 @@ impl<'a> FastConvolution<'a> {
             *i = c.im;
         }
         let (acc_re, acc_im) = (&mut acc_re[li], &mut acc_im[li]);
-        for b_local in a_local + 1..siblings {
+        // siblings beyond the kernel's support would add X_a 0
+        for b_local in a_local + 1..siblings.min(a_local + 1 + level.live) {
             let d = b_local - a_local;
             let range = (b_local - 1) * w..b_local * w;
             let grange = (d - 1) * w..d * w;
@@ -705,7 +767,11 @@ impl CausalConvolution for FastConvolution<'_> {
             return f64::NAN;
         }
         let base = self.plan.base;
-        let t = n % base;
+        let t = if self.plan.short {
+            n.min(base - 1)
+        } else {
+            n % base
+        };
         // head_rev[base-1-t+i] = g[t-i] pairs with q[n-t+i], i = 0..t.
         let near = dot(&self.plan.head_rev[base - 1 - t..], &self.q[n - t..n]);
         self.future[n] + near
@@ -944,5 +1010,81 @@ mod tests {
         assert!(p.levels().is_empty());
         let p = FastConvolutionPlan::with_parameters(&g, 100, 3, usize::MAX).expect("plan");
         assert_eq!(p.levels(), vec![(3, 34)]);
+    }
+
+    /// Online `h[n]` of `plan` over `q` against the naive sum, relative to
+    /// the largest `sum_j |g[n-j] q[j]|` (norm-wise: a kernel of one or two
+    /// taps has FFT rounding from the whole block, not from its own terms).
+    fn online_error(plan: &FastConvolutionPlan, g: &[f64], q: &[f64]) -> f64 {
+        let mut g1 = g.to_vec();
+        g1[0] = 0.0;
+        let (y, a) = naive_full(&g1, q);
+        let scale = a.iter().copied().fold(f64::MIN_POSITIVE, f64::max);
+        let mut e = FastConvolution::new(plan);
+        let mut worst: f64 = 0.0;
+        for (n, &qn) in q.iter().enumerate() {
+            let h = e.history();
+            worst = worst.max((h - y[n]).abs() / scale);
+            e.push(qn).expect("push");
+        }
+        worst
+    }
+
+    /// Norm-wise accuracy of the online engines against the naive sum
+    /// (rounding of FFTs up to 2^12 points: about 1e-15; a wrongly skipped
+    /// segment costs O(1)).
+    const ONLINE_REL: f64 = 1e-12;
+
+    #[test]
+    fn kernels_with_a_short_support_skip_only_zero_segments() {
+        let mut seed = 11;
+        let n = 5000;
+        let q: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
+        // supports at and around the level boundaries (B = 32, r = 8: L = 32, 256, 2048)
+        for support in [2, 3, 32, 33, 64, 65, 256, 257, 513, 2048, 2049, 4097, n] {
+            let g: Vec<f64> = (0..n)
+                .map(|k| if k < support { lcg(&mut seed) } else { 0.0 })
+                .collect();
+            let plan = FastConvolutionPlan::new(&g, n).expect("plan");
+            for l in &plan.levels {
+                assert_eq!(l.live, (l.radix - 1).min(support.div_ceil(l.block)));
+            }
+            let e = online_error(&plan, &g, &q);
+            assert!(e <= ONLINE_REL, "support {support}: {e:e}");
+        }
+        // a kernel vanishing beyond g[0]: every level is dead, h = 0
+        let mut g = vec![0.0; n];
+        g[0] = 1.0;
+        let plan = FastConvolutionPlan::new(&g, n).expect("plan");
+        assert!(plan.levels.iter().all(|l| l.live == 0));
+        let mut e = FastConvolution::new(&plan);
+        for &qn in &q {
+            assert_eq!(e.history(), 0.0);
+            e.push(qn).expect("push");
+        }
+    }
+
+    #[test]
+    fn short_direct_plans_sum_over_the_support() {
+        let mut seed = 5;
+        let n = 3000;
+        let q: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
+        for support in [0, 1, 2, 40, 64] {
+            let g: Vec<f64> = (0..n)
+                .map(|k| if k < support { lcg(&mut seed) } else { 0.0 })
+                .collect();
+            let plan = FastConvolutionPlan::with_short_direct(&g, n, 64).expect("plan");
+            assert!(
+                plan.is_short() && plan.levels().is_empty(),
+                "support {support}"
+            );
+            let e = online_error(&plan, &g, &q);
+            assert!(e <= ONLINE_REL, "support {support}: {e:e}");
+        }
+        // longer than the limit: the FFT levels
+        let g: Vec<f64> = (0..n).map(|k| if k < 65 { 1.0 } else { 0.0 }).collect();
+        let plan = FastConvolutionPlan::with_short_direct(&g, n, 64).expect("plan");
+        assert!(!plan.is_short() && !plan.levels().is_empty());
+        assert!(online_error(&plan, &g, &q) <= ONLINE_REL);
     }
 }

@@ -90,6 +90,16 @@ pub const PERIODIC_INTERPOLATION_TOLERANCE: f64 = 1e-5;
 /// pinned-pinned mode where it has decayed by 120 dB.
 pub const PERIODIC_TAIL_TOLERANCE: f64 = 1e-6;
 
+/// Each harmonic kernel `g_p`, `p != 0`, drops the longest tail whose
+/// summed `|w^p_k|` is at most this fraction of the summed `|w^0_k|` (a
+/// bound on the rail displacement that tail adds under a force step,
+/// relative to that of `g_0`): the higher harmonics ring out much earlier
+/// than `g_0`, and a short kernel is convolved more cheaply. Measured on
+/// `slab-discrete` at 84 m/s, 30 um / 80 mm, M = 8: a bound of 1e-6 moved
+/// `Q_max` by 4.4e-6 relative (the tails add coherently), so 1e-8 keeps the
+/// truncation below the 1e-6 of the harmonic-count criterion.
+pub const HARMONIC_TAIL_TOLERANCE: f64 = 1e-8;
+
 /// The exact band covers at least this multiple of the pinned-pinned
 /// frequency (its resonance and the dip above it).
 const EXACT_PP_FACTOR: f64 = 2.0;
@@ -121,20 +131,72 @@ pub struct PeriodicGreen {
     weights: Vec<Vec<Complex64>>,
     /// `alpha_p(0, V)`, m/N, index `p + M`.
     quasi_static: Vec<Complex64>,
+    /// `supports[p]`, `p = 0..M`: the weights of `g_{+-p}` vanish from this
+    /// index on (steps).
+    supports: Vec<usize>,
     diagnostics: PeriodicDiagnostics,
 }
 
-/// The harmonics at each frequency of `omegas` (rad/s, >= 0), in parallel.
+/// How [`PeriodicGreen::with_evaluation`] samples the harmonics
+/// `alpha_p(W, V)` of the kernels' spectra.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum HarmonicsEvaluation {
+    /// [`PeriodicTrack::receptance_harmonics_grid`] on the sorted frequencies
+    /// (each quadrature starts from a neighbour's converged partition, in
+    /// blocks). Not the default: at the run's frequency spacing and speed it
+    /// is slower than one quadrature per frequency (measured on
+    /// `slab-discrete` at 84 m/s, M = 8: 1185 frequencies of the exact band
+    /// 1.9 s on two threads against 1.6 s on one, the high-frequency grid
+    /// 0.90 s against 0.86 s;
+    /// the neighbour's partition is refined where this frequency's
+    /// integrand is not, since its peaks move with `Omega + k V`).
+    Grid,
+    /// One [`PeriodicTrack::receptance_harmonics`] per frequency, in
+    /// parallel: the default.
+    #[default]
+    PerFrequency,
+}
+
+/// The harmonics at each frequency of `omegas` (rad/s, >= 0, ascending), in
+/// parallel.
 fn evaluate_all(
     pt: &dyn PeriodicTrack,
     omegas: &[f64],
     v: f64,
     m: usize,
+    how: HarmonicsEvaluation,
 ) -> Result<Vec<Vec<Complex64>>, Error> {
-    omegas
-        .par_iter()
-        .map(|&w| pt.receptance_harmonics(w, v, m))
-        .collect()
+    match how {
+        HarmonicsEvaluation::Grid => pt.receptance_harmonics_grid(omegas, v, m),
+        HarmonicsEvaluation::PerFrequency => omegas
+            .par_iter()
+            .map(|&w| pt.receptance_harmonics(w, v, m))
+            .collect(),
+    }
+}
+
+/// The cubic Lagrange interpolant of every `y[.][p]`, `p` in `ps`, on the
+/// nodes `ln W_j = ln0 + j h` at `w` (rad/s), into `out[.]` (one Lagrange
+/// basis for all of them).
+fn cubic_ln_row(
+    y: &[Vec<Complex64>],
+    ln0: f64,
+    h: f64,
+    w: f64,
+    ps: impl Iterator<Item = usize>,
+    out: &mut [Complex64],
+) {
+    let x = (w.ln() - ln0) / h;
+    let i0 = ((x.floor() as isize) - 1).clamp(0, y.len() as isize - 4) as usize;
+    let t = x - i0 as f64;
+    let l0 = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0;
+    let l1 = t * (t - 2.0) * (t - 3.0) / 2.0;
+    let l2 = -t * (t - 1.0) * (t - 3.0) / 2.0;
+    let l3 = t * (t - 1.0) * (t - 2.0) / 6.0;
+    let (y0, y1, y2, y3) = (&y[i0], &y[i0 + 1], &y[i0 + 2], &y[i0 + 3]);
+    for (o, p) in out.iter_mut().zip(ps) {
+        *o = y0[p] * l0 + y1[p] * l1 + y2[p] * l2 + y3[p] * l3;
+    }
 }
 
 impl PeriodicGreen {
@@ -153,6 +215,24 @@ impl PeriodicGreen {
         n: usize,
         m: usize,
         opts: &GreenOptions,
+    ) -> Result<Self, Error> {
+        Self::with_evaluation(track, v, dt, n, m, opts, HarmonicsEvaluation::default())
+    }
+
+    /// As [`Self::new`], sampling the harmonics as `how` says (the kernels
+    /// of the two ways agree within the quadrature and interpolation
+    /// tolerances, not bit for bit).
+    ///
+    /// # Errors
+    /// As [`Self::new`].
+    pub fn with_evaluation(
+        track: &dyn Track,
+        v: f64,
+        dt: f64,
+        n: usize,
+        m: usize,
+        opts: &GreenOptions,
+        how: HarmonicsEvaluation,
     ) -> Result<Self, Error> {
         let pt = track
             .periodic()
@@ -205,7 +285,7 @@ impl PeriodicGreen {
             wanted.sort_unstable();
             wanted.dedup();
             let ws: Vec<f64> = wanted.iter().map(|&k| w_of(k)).collect();
-            let vals = evaluate_all(pt, &ws, v, m)?;
+            let vals = evaluate_all(pt, &ws, v, m, how)?;
             evals += vals.len();
             for (k, a) in wanted.into_iter().zip(vals) {
                 cache.insert(k, a);
@@ -247,9 +327,6 @@ impl PeriodicGreen {
             ppo *= 2;
         };
         let _ = npts;
-        let interp = |w: f64, p: usize| -> Complex64 {
-            start.unscale_remainder(cubic_ln(&geo_y, ln0, h_ln, w, p), w)
-        };
 
         let mut fft_len = ((opts.initial_window_s / dt).ceil() as usize)
             .next_power_of_two()
@@ -267,7 +344,7 @@ impl PeriodicGreen {
                 .filter(|&k| !(refine > 1 && k % refine == 0 && k / refine < exact.len()))
                 .collect();
             let fresh_w: Vec<f64> = fresh_k.iter().map(|&k| k as f64 * dw).collect();
-            let fresh_v = evaluate_all(pt, &fresh_w, v, m)?;
+            let fresh_v = evaluate_all(pt, &fresh_w, v, m, how)?;
             evals += fresh_v.len();
             let mut grid = vec![Vec::new(); k_u + 1];
             for k in 0..=k_u {
@@ -280,51 +357,75 @@ impl PeriodicGreen {
             }
             exact = grid;
             prev_len = fft_len;
-            // b_p at any W (either sign) on this grid: exact or interpolated;
-            // b_p(-W) = conj(b_{-p}(W))
-            let b_at = |w: f64, p: usize| -> Complex64 {
-                let (aw, pp) = if w < 0.0 { (-w, nh - 1 - p) } else { (w, p) };
+            // b_p, p = 0..M, at any W (either sign) on this grid: exact or
+            // interpolated; b_p(-W) = conj(b_{-p}(W))
+            let b_row = |w: f64, out: &mut [Complex64]| {
+                let aw = w.abs();
                 let k = (aw / dw).round() as usize;
-                let val = if k <= k_u && (aw - k as f64 * dw).abs() <= 1e-9 * dw {
-                    exact[k][pp]
+                let on_grid = k <= k_u && (aw - k as f64 * dw).abs() <= 1e-9 * dw;
+                if w >= 0.0 {
+                    if on_grid {
+                        out.copy_from_slice(&exact[k][m..nh]);
+                    } else {
+                        cubic_ln_row(&geo_y, ln0, h_ln, aw, m..nh, out);
+                        let s = start.unscale_remainder(Complex64::new(1.0, 0.0), aw);
+                        out.iter_mut().for_each(|o| *o *= s);
+                    }
                 } else {
-                    interp(aw, pp)
-                };
-                if w < 0.0 {
-                    val.conj()
-                } else {
-                    val
+                    if on_grid {
+                        for (o, p) in out.iter_mut().zip(m..nh) {
+                            *o = exact[k][nh - 1 - p];
+                        }
+                    } else {
+                        cubic_ln_row(&geo_y, ln0, h_ln, aw, (m..nh).map(|p| nh - 1 - p), out);
+                        let s = start.unscale_remainder(Complex64::new(1.0, 0.0), aw);
+                        out.iter_mut().for_each(|o| *o *= s);
+                    }
+                    out.iter_mut().for_each(|o| *o = o.conj());
                 }
             };
             let period_w = TWO_PI / dt;
             let mut planner = FftPlanner::<f64>::new();
             let ifft = planner.plan_fft_inverse(fft_len);
             let scale = 1.0 / fft_len as f64;
-            // p >= 0 only: g_{-p} = conj(g_p) exactly
-            let mut kernels: Vec<Vec<Complex64>> = (m..nh)
+            // p >= 0 only: g_{-p} = conj(g_p) exactly; the spectra of all
+            // harmonics row by row (`rows[j * (M + 1) + p]`), one
+            // interpolation basis and one sinc^2 per frequency
+            let width = m + 1;
+            let mut rows = vec![Complex64::new(0.0, 0.0); fft_len * width];
+            rows.par_chunks_mut(width * 256)
+                .enumerate()
+                .for_each(|(c, chunk)| {
+                    let mut b = vec![Complex64::new(0.0, 0.0); width];
+                    for (r, row) in chunk.chunks_mut(width).enumerate() {
+                        let j = c * 256 + r;
+                        let jj = if j <= half {
+                            j as f64
+                        } else {
+                            j as f64 - fft_len as f64
+                        };
+                        let w0 = jj * dw;
+                        for q in -(opts.aliases as i64)..=(opts.aliases as i64) {
+                            let w = w0 + q as f64 * period_w;
+                            b_row(w, &mut b);
+                            let s = sinc2(0.5 * w * dt);
+                            for (o, bp) in row.iter_mut().zip(&b) {
+                                *o += bp * s;
+                            }
+                        }
+                    }
+                });
+            let mut kernels: Vec<Vec<Complex64>> = (0..width)
                 .into_par_iter()
                 .map(|p| {
-                    let mut spec: Vec<Complex64> = (0..fft_len)
-                        .map(|j| {
-                            let jj = if j <= half {
-                                j as f64
-                            } else {
-                                j as f64 - fft_len as f64
-                            };
-                            let w0 = jj * dw;
-                            let mut s = Complex64::new(0.0, 0.0);
-                            for q in -(opts.aliases as i64)..=(opts.aliases as i64) {
-                                let w = w0 + q as f64 * period_w;
-                                s += b_at(w, p) * sinc2(0.5 * w * dt);
-                            }
-                            s
-                        })
-                        .collect();
+                    let mut spec: Vec<Complex64> =
+                        rows.iter().skip(p).step_by(width).copied().collect();
                     ifft.process(&mut spec);
                     spec.iter_mut().for_each(|x| *x *= scale);
                     spec
                 })
                 .collect();
+            drop(rows);
             let wmax = analytic
                 .iter()
                 .zip(&kernels[0])
@@ -352,10 +453,38 @@ impl PeriodicGreen {
                 .into());
             }
             let used = n.min(half);
+            // the mass |w^0| of g_0 (with its analytic start) that the
+            // dropped tails of g_p are measured against
+            let mass0: f64 = analytic
+                .iter()
+                .zip(&kernels[0][..used])
+                .map(|(a, b)| (a + b.re).abs())
+                .sum();
+            let tail_limit = HARMONIC_TAIL_TOLERANCE * mass0;
             let mut upper = Vec::with_capacity(m + 1);
+            let mut supports = Vec::with_capacity(m + 1);
             for (p, k) in kernels.iter_mut().enumerate() {
+                // g_0 whole (over the period's first half); g_p, p >= 1,
+                // without the longest tail whose summed |w^p| is at most the
+                // tail tolerance of the summed |w^0|: the higher harmonics
+                // ring out much earlier than g_0
+                let keep = if p == 0 {
+                    used
+                } else {
+                    let mut tail = 0.0;
+                    let mut keep = used;
+                    while keep > 0 {
+                        tail += k[keep - 1].norm();
+                        if tail > tail_limit {
+                            break;
+                        }
+                        keep -= 1;
+                    }
+                    keep
+                };
+                supports.push(keep);
                 let mut w: Vec<Complex64> = vec![Complex64::new(0.0, 0.0); n];
-                w[..used].copy_from_slice(&k[..used]);
+                w[..keep].copy_from_slice(&k[..keep]);
                 if p == 0 {
                     for (wi, a) in w.iter_mut().zip(&analytic) {
                         // g_0 is real: its imaginary part is rounding
@@ -377,6 +506,7 @@ impl PeriodicGreen {
                 omega_l,
                 weights,
                 quasi_static,
+                supports,
                 diagnostics: PeriodicDiagnostics {
                     window_s: fft_len as f64 * dt,
                     tail_ratio,
@@ -410,6 +540,14 @@ impl PeriodicGreen {
     /// The weights of `g_p` (`p` in `-M..=M`), m/N.
     pub fn weights(&self, p: i64) -> &[Complex64] {
         &self.weights[(p + self.m as i64) as usize]
+    }
+
+    /// The weights of `g_p` (`p` in `-M..=M`) vanish from this index on
+    /// (steps): `g_0` is kept over the first half of the FFT period, each
+    /// `g_p`, `p != 0`, without the longest tail whose summed `|w^p_k|` is
+    /// at most [`HARMONIC_TAIL_TOLERANCE`] of the summed `|w^0_k|`.
+    pub fn support(&self, p: i64) -> usize {
+        self.supports[p.unsigned_abs() as usize]
     }
 
     /// `alpha_p(0, V)`, m/N, index `p + M`: the quasi-static periodic
@@ -463,7 +601,13 @@ pub const TRUNCATION_PROBE: usize = 48;
 pub fn truncation_tails(pt: &dyn PeriodicTrack, v: f64) -> Result<Vec<f64>, Error> {
     let f_pp = pt.pinned_pinned_frequency_hz();
     let probes = [0.0, TWO_PI * f_pp, 2.0 * TWO_PI * f_pp];
-    let all = evaluate_all(pt, &probes, v, TRUNCATION_PROBE)?;
+    let all = evaluate_all(
+        pt,
+        &probes,
+        v,
+        TRUNCATION_PROBE,
+        HarmonicsEvaluation::PerFrequency,
+    )?;
     let mut tails = vec![0.0f64; TRUNCATION_PROBE + 1];
     for a in &all {
         let a0 = a[TRUNCATION_PROBE].norm();

@@ -13,7 +13,8 @@ use num_complex::Complex64;
 use super::march::ContactResponse;
 use super::run::{TimeHistory, CONSISTENCY_POINTS};
 use crate::analysis::SteadyState;
-use crate::convolution::{CausalConvolution, ConvolutionError};
+use crate::convolution::{CausalConvolution, ConvolutionError, FastConvolutionPlan};
+use crate::error::{Error, NumericalError};
 use crate::frequency::sidebands::Sidebands;
 use crate::green::PeriodicGreen;
 
@@ -168,4 +169,23 @@ pub(super) fn periodic_consistency(
             (z_rail[k] - direct).abs()
         })
         .fold(0.0, f64::max)
+}
+
+/// A harmonic's kernel part (real or imaginary part of `w^p`, `p >= 1`)
+/// that vanishes from this many steps on is summed directly over its
+/// support in the march ([`FastConvolutionPlan::with_short_direct`]): up
+/// to here the direct sum costs no more per step than the FFT levels (about
+/// `sum_l 8 log2(2 L_l)` operations per step for `L_l = 32 .. 16384`).
+pub const SHORT_HARMONIC_SUPPORT: usize = 256;
+
+/// The fast plan of a harmonic's kernel part over `capacity` steps (a
+/// short kernel summed directly, [`SHORT_HARMONIC_SUPPORT`]).
+pub(super) fn harmonic_plan(kernel: &[f64], capacity: usize) -> Result<FastConvolutionPlan, Error> {
+    FastConvolutionPlan::with_short_direct(kernel, capacity, SHORT_HARMONIC_SUPPORT).map_err(|e| {
+        NumericalError::CheckFailed {
+            what: "fast convolution plan (periodic-track harmonic)",
+            detail: e.to_string(),
+        }
+        .into()
+    })
 }

@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use super::march::{march, march_steps, ContactResponse, KernelResponse, MarchContact, MarchStats};
 pub use super::periodic::ParametricRun;
-use super::periodic::{periodic_consistency, periodic_response};
+use super::periodic::{harmonic_plan, periodic_consistency, periodic_response};
 use super::settings::ResolvedRun;
 use super::{Engine, RunSettings};
 use crate::analysis::{
@@ -361,7 +361,8 @@ impl<'s> Solver<'s> {
                     let re: Vec<f64> = w.iter().map(|z| z.re).collect();
                     let im: Vec<f64> = w.iter().map(|z| z.im).collect();
                     if self.run.engine == Engine::Fast {
-                        harmonic_plans.push((fast_plan(&re, capacity)?, fast_plan(&im, capacity)?));
+                        harmonic_plans
+                            .push((harmonic_plan(&re, capacity)?, harmonic_plan(&im, capacity)?));
                     }
                     harmonics.push((re, im));
                 }

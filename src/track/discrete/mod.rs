@@ -635,6 +635,22 @@ pub trait PeriodicTrack: Send + Sync + std::fmt::Debug {
     /// [`ParameterError`] for a bad velocity or harmonic count;
     /// [`crate::NumericalError`] if the quadrature does not converge.
     fn receptance_harmonics(&self, omega: f64, v: f64, m: usize) -> Result<Vec<Complex64>, Error>;
+    /// The harmonics of [`Self::receptance_harmonics`] at every frequency of
+    /// `omegas` (rad/s; element `i` of the result belongs to `omegas[i]`),
+    /// m/N, for one velocity `v` (m/s). Each result meets the same
+    /// quadrature tolerance as [`Self::receptance_harmonics`] but may differ
+    /// from it within that tolerance (a sorted grid lets the quadrature
+    /// start from a neighbour's converged partition); independent of the
+    /// number of threads.
+    ///
+    /// # Errors
+    /// As [`Self::receptance_harmonics`], for the first failing frequency.
+    fn receptance_harmonics_grid(
+        &self,
+        omegas: &[f64],
+        v: f64,
+        m: usize,
+    ) -> Result<Vec<Vec<Complex64>>, Error>;
     /// The least attenuated Floquet propagation constant `mu(w)`.
     fn propagation_constant(&self, w: f64) -> Complex64;
     /// Decay rate, dB/m, at `w` rad/s.
@@ -654,6 +670,14 @@ impl PeriodicTrack for DiscreteTrack {
     }
     fn receptance_harmonics(&self, omega: f64, v: f64, m: usize) -> Result<Vec<Complex64>, Error> {
         DiscreteTrack::receptance_harmonics(self, omega, v, m)
+    }
+    fn receptance_harmonics_grid(
+        &self,
+        omegas: &[f64],
+        v: f64,
+        m: usize,
+    ) -> Result<Vec<Vec<Complex64>>, Error> {
+        harmonics::receptance_harmonics_grid(self, omegas, v, m, &HarmonicsOptions::default())
     }
     fn propagation_constant(&self, w: f64) -> Complex64 {
         DiscreteTrack::propagation_constant(self, w)
