@@ -92,6 +92,20 @@ fn quick_registry_passes_on_the_defaults() {
     for c in &v.cases {
         assert!(md.contains(&c.name) && html.contains(&c.name), "{}", c.name);
     }
+    // every row of a case table has its eight cells (a bar inside a
+    // quantity is escaped)
+    for line in md
+        .lines()
+        .filter(|l| l.starts_with("| ") && l.ends_with(" |"))
+    {
+        let bars = line
+            .char_indices()
+            .filter(|&(i, ch)| ch == '|' && (i == 0 || line.as_bytes()[i - 1] != b'\\'))
+            .count();
+        if line.contains(" | pass |") || line.contains(" | skipped |") {
+            assert_eq!(bars, 9, "{line}");
+        }
+    }
     assert_eq!(js["cases"].as_array().unwrap().len(), v.cases.len());
     assert!(html.matches("<svg").count() >= 7, "inline plots");
     std::fs::remove_dir_all(&dir).unwrap();

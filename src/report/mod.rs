@@ -482,7 +482,8 @@ pub fn markdown(v: &Validation, ctx: &Context, figs: &[Figure], sections: &[Stri
             s.push_str(&format!(
                 "| {} | {} | {} | {} | {} | {:.2e} | {} | {} |\n",
                 c.name,
-                c.quantity,
+                // a bar inside a cell (|dQ/r|) would end it
+                c.quantity.replace('|', "\\|"),
                 c.unit,
                 fmt(c.expected),
                 fmt(c.got),
