@@ -10,7 +10,9 @@
 //! `f_lo <= f_n < f_hi`, the band edges `f_c 10^(-+1/20)` (base-10
 //! 1/3-octave bands, IEC 61260-1, [`crate::math::bands`]). A velocity band
 //! is the displacement band weighted by `(2 pi f_n)^2` per bin (the
-//! derivative of the record's trigonometric interpolant). Levels:
+//! derivative of the record's trigonometric interpolant), after the line
+//! through the record's end points is taken off (no jump in the periodic
+//! extension, which would add a flat floor of velocity power). Levels:
 //! `10 lg(ms / ref^2)` dB, re 1 N for a force, re 1e-9 m/s for a velocity,
 //! re 1 um for a roughness.
 //!
@@ -106,6 +108,25 @@ pub struct TdBands {
     pub rail_velocity_db: Vec<f64>,
 }
 
+/// A displacement record less the straight line through its end points:
+/// the periodic extension of the window then has no jump. A jump is a
+/// sawtooth, whose displacement power falls as `1 / f^2`, i.e. a flat floor
+/// of velocity power; the free wheelset's displacement drifts (its mean
+/// velocity over the window is not zero), so without this its velocity
+/// bands above 1 kHz would read that floor. The line only removes the mean
+/// velocity (the DC line of the velocity spectrum).
+fn end_matched(z: &[f64]) -> Vec<f64> {
+    let n = z.len();
+    if n < 2 {
+        return z.to_vec();
+    }
+    let slope = (z[n - 1] - z[0]) / (n - 1) as f64;
+    z.iter()
+        .enumerate()
+        .map(|(i, v)| v - slope * i as f64)
+        .collect()
+}
+
 /// The band levels of the records `roughness` (m), `q` (N), `z_wheel`,
 /// `z_rail` (m), all of step `dt` (s), for the band centres `centres` (Hz).
 pub fn td_bands(
@@ -130,11 +151,11 @@ pub fn td_bands(
             FORCE_REF_N,
         ),
         wheel_velocity_db: lv(
-            band_mean_squares(&periodogram(z_wheel, dt), centres, vel),
+            band_mean_squares(&periodogram(&end_matched(z_wheel), dt), centres, vel),
             VELOCITY_REF_M_PER_S,
         ),
         rail_velocity_db: lv(
-            band_mean_squares(&periodogram(z_rail, dt), centres, vel),
+            band_mean_squares(&periodogram(&end_matched(z_rail), dt), centres, vel),
             VELOCITY_REF_M_PER_S,
         ),
     }
@@ -435,6 +456,48 @@ mod tests {
 
     /// A sine on a bin: the periodogram is exact to rounding.
     const BIN_TOL: f64 = 1e-12;
+
+    /// Velocity power a drift may leave in a band far from the sine,
+    /// relative to the sine's: the end-point line also takes off the
+    /// on-bin sine's own end difference `a sin(2 pi k / N)`, a sawtooth
+    /// leaving `4 / N^2` of the line's velocity power per bin (6e-8 at
+    /// N = 8192), 4.4e-5 over the 740 bins of the 39 kHz band (without the
+    /// line the drift's jump leaves 1e4 of the line there).
+    const DRIFT_FLOOR: f64 = 1e-4;
+    /// The sine's own band: the same sawtooth's share in it, `2 x 0.3 /
+    /// (pi k)` = 5e-4.
+    const LINE_TOL: f64 = 1e-3;
+
+    #[test]
+    fn a_drifting_displacement_has_no_velocity_floor() {
+        // a sine on a bin riding on a drift (the free wheelset's
+        // displacement): the velocity band of the sine is (2 pi f0 a)^2 / 2
+        // and the bands above hold nothing (the drift's jump in the
+        // periodic extension would put a flat velocity floor there)
+        let (n, dt) = (8192, 1e-5);
+        let f0 = 400.0 / (n as f64 * dt); // bin 400: 4.88 kHz / 10
+        let a = 1e-6;
+        let z: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64 * dt;
+                a * (TWO_PI * f0 * t).sin() + 3e-3 * t
+            })
+            .collect();
+        let centres = [f0, 4.0 * f0, 8.0 * f0];
+        let b = td_bands(&centres, dt, &z, &z, &z, &z);
+        let ms = |db: f64| 1e-18 * 10f64.powf(db / 10.0);
+        let expected = 0.5 * (TWO_PI * f0 * a).powi(2);
+        let e = ms(b.wheel_velocity_db[0]) / expected - 1.0;
+        assert!(e.abs() < LINE_TOL, "{e}");
+        for k in 1..3 {
+            assert!(
+                ms(b.wheel_velocity_db[k]) <= DRIFT_FLOOR * expected,
+                "band {}: {} dB",
+                centres[k],
+                b.wheel_velocity_db[k]
+            );
+        }
+    }
 
     #[test]
     fn a_sine_on_a_bin_is_its_mean_square_in_its_band() {
