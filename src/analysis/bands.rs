@@ -489,13 +489,8 @@ mod tests {
         let expected = 0.5 * (TWO_PI * f0 * a).powi(2);
         let e = ms(b.wheel_velocity_db[0]) / expected - 1.0;
         assert!(e.abs() < LINE_TOL, "{e}");
-        for k in 1..3 {
-            assert!(
-                ms(b.wheel_velocity_db[k]) <= DRIFT_FLOOR * expected,
-                "band {}: {} dB",
-                centres[k],
-                b.wheel_velocity_db[k]
-            );
+        for (fc, db) in centres.iter().zip(&b.wheel_velocity_db).skip(1) {
+            assert!(ms(*db) <= DRIFT_FLOOR * expected, "band {fc}: {db} dB");
         }
     }
 
