@@ -62,14 +62,21 @@ pub const MAX_POINTS_PER_OCTAVE: usize = 1024;
 /// The cubic Lagrange interpolant of `y[.][p]` on the nodes
 /// `ln W_j = ln0 + j h` at `w` (rad/s).
 fn cubic_ln(y: &[Vec<Complex64>], ln0: f64, h: f64, w: f64, p: usize) -> Complex64 {
+    let (i0, [l0, l1, l2, l3]) = cubic_ln_basis(y.len(), ln0, h, w);
+    y[i0][p] * l0 + y[i0 + 1][p] * l1 + y[i0 + 2][p] * l2 + y[i0 + 3][p] * l3
+}
+
+/// The first of the four nodes (of `n`) of the cubic Lagrange interpolant
+/// on `ln W_j = ln0 + j h` at `w` (rad/s), and its four weights.
+fn cubic_ln_basis(n: usize, ln0: f64, h: f64, w: f64) -> (usize, [f64; 4]) {
     let x = (w.ln() - ln0) / h;
-    let i0 = ((x.floor() as isize) - 1).clamp(0, y.len() as isize - 4) as usize;
+    let i0 = ((x.floor() as isize) - 1).clamp(0, n as isize - 4) as usize;
     let t = x - i0 as f64;
     let l0 = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0;
     let l1 = t * (t - 2.0) * (t - 3.0) / 2.0;
     let l2 = -t * (t - 1.0) * (t - 3.0) / 2.0;
     let l3 = t * (t - 1.0) * (t - 2.0) / 6.0;
-    y[i0][p] * l0 + y[i0 + 1][p] * l1 + y[i0 + 2][p] * l2 + y[i0 + 3][p] * l3
+    (i0, [l0, l1, l2, l3])
 }
 
 /// The high-frequency interpolant of the harmonics must reproduce fresh
@@ -186,13 +193,7 @@ fn cubic_ln_row(
     ps: impl Iterator<Item = usize>,
     out: &mut [Complex64],
 ) {
-    let x = (w.ln() - ln0) / h;
-    let i0 = ((x.floor() as isize) - 1).clamp(0, y.len() as isize - 4) as usize;
-    let t = x - i0 as f64;
-    let l0 = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0;
-    let l1 = t * (t - 2.0) * (t - 3.0) / 2.0;
-    let l2 = -t * (t - 1.0) * (t - 3.0) / 2.0;
-    let l3 = t * (t - 1.0) * (t - 2.0) / 6.0;
+    let (i0, [l0, l1, l2, l3]) = cubic_ln_basis(y.len(), ln0, h, w);
     let (y0, y1, y2, y3) = (&y[i0], &y[i0 + 1], &y[i0 + 2], &y[i0 + 3]);
     for (o, p) in out.iter_mut().zip(ps) {
         *o = y0[p] * l0 + y1[p] * l1 + y2[p] * l2 + y3[p] * l3;
