@@ -76,8 +76,12 @@ fn grid_kernels_agree_with_the_per_frequency_kernels() {
         .fold(0.0, f64::max);
     let mut worst: f64 = 0.0;
     for p in -(m as i64)..=(m as i64) {
-        for (a, b) in grid.weights(p).iter().zip(reference.weights(p)) {
-            worst = worst.max((a - b).norm() / peak);
+        // over the longer support (each is zero beyond its own)
+        let (a, b) = (grid.weights(p), reference.weights(p));
+        let zero = num_complex::Complex64::new(0.0, 0.0);
+        for i in 0..a.len().max(b.len()) {
+            let d = a.get(i).unwrap_or(&zero) - b.get(i).unwrap_or(&zero);
+            worst = worst.max(d.norm() / peak);
         }
     }
     eprintln!(
@@ -172,4 +176,75 @@ fn harmonic_count_rules() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("solver.track_harmonics"), "{e}");
+}
+
+/// The parametric force by harmonic balance and by the smooth-rail march
+/// (same harmonics kept) agree within the march's kernel budgets (tail
+/// 1e-6, interpolant 1e-5 of `alpha_0`) and its steady-state tolerance, as
+/// a fraction of the parametric force range (measured 2e-6 at 60 m/s).
+const PARAMETRIC_METHODS_REL: f64 = 1e-4;
+/// The sideband model's fundamental about the two parametric states
+/// (compliance coefficients of the balance or of the march's last period;
+/// measured 3.5e-7 at 84 m/s).
+const SIDEBAND_METHODS_REL: f64 = 1e-4;
+
+/// `solver.parametric_state`: the harmonic balance (default) and the
+/// smooth-rail march give the same parametric state and corrugation
+/// response; the run itself is the same march.
+#[test]
+fn parametric_state_by_balance_agrees_with_the_smooth_march() {
+    use wheelrail::time_domain::{ParametricState, Solver};
+    let cfg = Config::preset("slab-discrete").unwrap();
+    let sys = System::from_config(&cfg).unwrap();
+    let mut s = RunSettings::from_config(&cfg);
+    s.velocity = 60.0;
+    assert_eq!(s.parametric_state, ParametricState::HarmonicBalance);
+    let run = |state| {
+        let mut s = s.clone();
+        s.parametric_state = state;
+        let solver = Solver::new(&sys, s.resolve(&sys).unwrap()).unwrap();
+        solver.run(s.amplitude).unwrap()
+    };
+    let hb = run(ParametricState::HarmonicBalance);
+    let sm = run(ParametricState::SmoothMarch);
+    let (p_hb, p_sm) = (hb.parametric.unwrap(), sm.parametric.unwrap());
+    assert_eq!(p_hb.method, ParametricState::HarmonicBalance);
+    assert!(p_hb.smooth.is_none() && !p_hb.balance.is_empty());
+    assert_eq!(p_sm.method, ParametricState::SmoothMarch);
+    assert!(p_sm.smooth.is_some() && p_sm.balance.is_empty());
+    // the same march
+    assert_eq!(hb.summary.q_max_n, sm.summary.q_max_n);
+    assert_eq!(hb.summary.q_min_n, sm.summary.q_min_n);
+    let range = p_sm.q_max - p_sm.q_min;
+    assert!(range > 0.0);
+    for (a, b) in [(p_hb.q_max, p_sm.q_max), (p_hb.q_min, p_sm.q_min)] {
+        assert!(
+            (a - b).abs() <= PARAMETRIC_METHODS_REL * range,
+            "{a} {b} of {range}"
+        );
+    }
+    // the march's parametric part at the corrugation frequency is below
+    // its steady-state tolerance (the corrugation frequency is not a
+    // support-passing harmonic): the corrugation responses agree
+    let f_hb = hb.summary.force_fundamental_amplitude_n;
+    let f_sm = sm.summary.force_fundamental_amplitude_n;
+    let tol = s.steady_state_tolerance * hb.summary.dynamic_force_amplitude_n;
+    assert!((f_hb - f_sm).abs() <= tol, "{f_hb} {f_sm} tol {tol}");
+    let (d_hb, d_sm) = (p_hb.sidebands.at(0), p_sm.sidebands.at(0));
+    let e = (d_hb - d_sm).norm() / d_sm.norm();
+    assert!(e <= SIDEBAND_METHODS_REL, "{e:e}");
+    // the balance's force along the bay at the march's instants
+    let smooth = p_sm.smooth.as_ref().unwrap();
+    let (a, len) = smooth.window;
+    let q0 = sm.summary.q0_n;
+    let worst = (a..a + len)
+        .map(|i| {
+            let t = i as f64 * smooth.history.dt;
+            (p_hb.force_at(t, q0) - p_sm.force_at(t, q0)).abs()
+        })
+        .fold(0.0, f64::max);
+    assert!(
+        worst <= PARAMETRIC_METHODS_REL * range,
+        "{worst} of {range}"
+    );
 }

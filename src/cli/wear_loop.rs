@@ -32,7 +32,7 @@ use wheelrail::excitation::{ContactFilter, HarmonicCorrugation};
 use wheelrail::output::{ensure_dir, write_atomic};
 use wheelrail::report::plot::{render_heat_map, HeatMap};
 use wheelrail::system::System;
-use wheelrail::time_domain::{RunSettings, Solver};
+use wheelrail::time_domain::{ParametricState, RunSettings, Solver};
 use wheelrail::wear::section::{band_growth_linear, log_growth_fit, PASSES_PER_STEP};
 use wheelrail::wear::{wear_pass_filtered, GrowthModel, RailSection};
 
@@ -230,6 +230,9 @@ pub fn wear_loop_command(
     }
     let mut s = RunSettings::from_config(&cfg);
     s.velocity = v;
+    // on a discrete track the smooth rail's wear is taken out sample by
+    // sample: the loop needs the smooth-rail march of the same plan
+    s.parametric_state = ParametricState::SmoothMarch;
     let solver = Solver::new(&system, s.resolve_for(&system, &section)?)?;
     let model = super::growth::with_filter(GrowthModel::new(&system, law), filter);
     let amplitude = |sec: &RailSection| match harmonic_index {

@@ -330,6 +330,7 @@ impl RunSettings {
             steady_state_tolerance: cfg.solver.steady_state_tolerance,
             track_harmonics: cfg.solver.track_harmonics.map(|m| m as usize),
             track_harmonics_tolerance: cfg.solver.track_harmonics_tolerance,
+            parametric_state: cfg.solver.parametric_state,
         }
     }
 }

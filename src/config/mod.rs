@@ -76,7 +76,7 @@ mod track;
 mod wear;
 mod wheelset;
 
-pub use crate::time_domain::Engine;
+pub use crate::time_domain::{Engine, ParametricState};
 pub use build::{keyed, keyed_parameter, PHYSICS_KEYS};
 pub use excitation::*;
 pub use track::*;
@@ -399,6 +399,13 @@ choice! {
     }
 }
 
+choice! {
+    impl for ParametricState {
+        HarmonicBalance = "harmonic_balance",
+        SmoothMarch = "smooth_march",
+    }
+}
+
 /// Default steady-state tolerance: change of the force extrema between any
 /// later cycle and the last one, relative to the dynamic force amplitude.
 pub const DEFAULT_STEADY_STATE_TOLERANCE: f64 = 1e-6;
@@ -434,6 +441,9 @@ section! {
         track_harmonics_tolerance: f64 = crate::green::periodic::DEFAULT_TRACK_HARMONICS_ACCURACY => number("", 1e-8, 0.5,
             "discretely supported track: the left-out harmonics may sum to at most this fraction of |alpha_0| (at 0 Hz, f_pp and 2 f_pp)",
             "1e-2"),
+        /// How the parametric steady state of a discrete track is obtained.
+        parametric_state: ParametricState = ParametricState::HarmonicBalance => comment(
+            "discretely supported track: the parametric steady state (smooth rail) from \"harmonic_balance\" (Newton on the Hertz law over the bay) or \"smooth_march\" (a second march of the same plan, its history kept); default: harmonic_balance"),
     }
 }
 
@@ -718,6 +728,12 @@ mod tests {
         use declare::KeyValue;
         for text in Engine::CHOICES {
             let e: Engine = serde_json::from_str(&format!("\"{text}\"")).unwrap();
+            assert_eq!(e.as_str(), *text);
+            assert_eq!(e.tag(), Some(*text));
+            assert_eq!(serde_json::to_string(&e).unwrap(), format!("\"{text}\""));
+        }
+        for text in ParametricState::CHOICES {
+            let e: ParametricState = serde_json::from_str(&format!("\"{text}\"")).unwrap();
             assert_eq!(e.as_str(), *text);
             assert_eq!(e.tag(), Some(*text));
             assert_eq!(serde_json::to_string(&e).unwrap(), format!("\"{text}\""));

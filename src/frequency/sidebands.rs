@@ -268,7 +268,19 @@ pub fn parametric_harmonic_balance(
             }
         }
     }
-    let drive: Vec<Complex64> = idx.iter().map(|&mm| qs[(mm + pi) as usize] * q0).collect();
+    // the quasi-static deflection's variation over the harmonics the march
+    // keeps, |m| <= M (as the march's drive; beyond M the force harmonics
+    // are only those the Hertz law and the kept coupling generate)
+    let drive: Vec<Complex64> = idx
+        .iter()
+        .map(|&mm| {
+            if mm.abs() <= mi {
+                qs[(mm + pi) as usize] * q0
+            } else {
+                Complex64::new(0.0, 0.0)
+            }
+        })
+        .collect();
     let nt = 8 * (2 * p + 1);
     let mut d = DVector::<Complex64>::zeros(nn);
     let coeff = |y: &[f64], k: i64| -> Complex64 {

@@ -32,6 +32,7 @@
 //! The FFT period doubles until every kernel has decayed in its second
 //! half.
 
+use std::borrow::Cow;
 use std::f64::consts::PI;
 use std::sync::Arc;
 
@@ -134,7 +135,8 @@ pub struct PeriodicGreen {
     v: f64,
     m: usize,
     omega_l: f64,
-    /// `weights[p + M][k]`, m/N, `k < n`.
+    /// `weights[p][k]`, m/N, `p = 0..M`: `g_0` over `k < n`, `g_p`, `p >= 1`,
+    /// up to its support (`g_{-p} = conj(g_p)`).
     weights: Vec<Vec<Complex64>>,
     /// `alpha_p(0, V)`, m/N, index `p + M`.
     quasi_static: Vec<Complex64>,
@@ -484,22 +486,22 @@ impl PeriodicGreen {
                     keep
                 };
                 supports.push(keep);
-                let mut w: Vec<Complex64> = vec![Complex64::new(0.0, 0.0); n];
-                w[..keep].copy_from_slice(&k[..keep]);
-                if p == 0 {
+                let w: Vec<Complex64> = if p == 0 {
+                    // g_0 is real (its imaginary part is rounding), with
+                    // the analytic start over all n steps
+                    let mut w = vec![Complex64::new(0.0, 0.0); n];
+                    w[..keep].copy_from_slice(&k[..keep]);
                     for (wi, a) in w.iter_mut().zip(&analytic) {
-                        // g_0 is real: its imaginary part is rounding
                         *wi = Complex64::new(wi.re + a, 0.0);
                     }
-                }
+                    w
+                } else {
+                    // stored up to its support only
+                    k[..keep].to_vec()
+                };
                 upper.push(w);
             }
-            let mut weights: Vec<Vec<Complex64>> = upper[1..]
-                .iter()
-                .rev()
-                .map(|w| w.iter().map(|z| z.conj()).collect())
-                .collect();
-            weights.extend(upper);
+            let weights = upper;
             return Ok(PeriodicGreen {
                 dt,
                 v,
@@ -538,9 +540,17 @@ impl PeriodicGreen {
         self.omega_l
     }
 
-    /// The weights of `g_p` (`p` in `-M..=M`), m/N.
-    pub fn weights(&self, p: i64) -> &[Complex64] {
-        &self.weights[(p + self.m as i64) as usize]
+    /// The weights of `g_p` (`p` in `-M..=M`), m/N, up to the kernel's
+    /// [`support`](Self::support): `g_0` over all the steps, `g_p`,
+    /// `p != 0`, over its support (the weights beyond are zero). `g_{-p} =
+    /// conj(g_p)` is formed on request (only `p >= 0` is stored).
+    pub fn weights(&self, p: i64) -> Cow<'_, [Complex64]> {
+        let w = &self.weights[p.unsigned_abs() as usize];
+        if p >= 0 {
+            Cow::Borrowed(w)
+        } else {
+            Cow::Owned(w.iter().map(|z| z.conj()).collect())
+        }
     }
 
     /// The weights of `g_p` (`p` in `-M..=M`) vanish from this index on

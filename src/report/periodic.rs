@@ -152,7 +152,11 @@ pub fn support_passing(r: &RunResult, spacing_m: f64) -> Result<Option<Figure>, 
             .collect()
     };
     let q = series_of(&h.q);
-    let qp = series_of(&par.history.q);
+    // the parametric force of the smooth rail at the same instants
+    let q0 = r.summary.q0_n;
+    let qp: Vec<(f64, f64)> = (i0..h.len())
+        .map(|i| ((h.t(i) - t_start) * 1e3, par.force_at(h.t(i), q0) / 1e3))
+        .collect();
     let (lo, hi) = q
         .iter()
         .chain(&qp)

@@ -40,6 +40,7 @@ pub use march::{
     march, ContactResponse, KernelResponse, MarchContact, MarchStats, MAX_NEWTON_ITERATIONS,
 };
 pub use moving_load::moving_load_from_rest;
+pub use periodic::{balance_extrema, balance_force, SmoothRail};
 pub use run::{run, RunResult, RunSummary, Solver, TimeHistory, TransientResult};
 pub use settings::{
     ResolvedRun, RunSettings, DEFAULT_STEPS_PER_CYCLE, DEFAULT_STEPS_PER_RESONANCE, MAX_STEPS,
@@ -63,6 +64,36 @@ impl Engine {
         match self {
             Engine::Fast => "fast",
             Engine::Direct => "direct",
+        }
+    }
+}
+
+/// How a run on the discretely supported track obtains its parametric
+/// steady state (the same case on a smooth rail): the force extrema
+/// `q_parametric_*`, the linearisation point of the frequency domain with
+/// sidebands, and the part of the run's force at the corrugation frequency
+/// that is not the corrugation response.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ParametricState {
+    /// Harmonic balance of the Hertz law over the bay
+    /// ([`crate::frequency::sidebands::balance_compliance`]): no second
+    /// march. It agrees with the smooth-rail march within the registry's
+    /// `*_parametric_balance_*` cases.
+    #[default]
+    HarmonicBalance,
+    /// A second march of the same plan on a smooth rail: its time history
+    /// is kept (the support-passing plot and the wear loop use it), and the
+    /// corrugation response is the run less that march.
+    SmoothMarch,
+}
+
+impl ParametricState {
+    /// The spelling in configuration files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ParametricState::HarmonicBalance => "harmonic_balance",
+            ParametricState::SmoothMarch => "smooth_march",
         }
     }
 }

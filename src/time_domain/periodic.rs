@@ -12,6 +12,7 @@ use num_complex::Complex64;
 
 use super::march::ContactResponse;
 use super::run::{TimeHistory, CONSISTENCY_POINTS};
+use super::ParametricState;
 use crate::analysis::SteadyState;
 use crate::convolution::{CausalConvolution, ConvolutionError, FastConvolutionPlan};
 use crate::error::{Error, NumericalError};
@@ -104,20 +105,99 @@ impl<E: CausalConvolution> ContactResponse for PeriodicResponse<E> {
     }
 }
 
-/// The parametric part of a run on the periodic track.
+/// The parametric part of a run on the periodic track: the same case on a
+/// smooth rail, by the run's [`ParametricState`] method.
 #[derive(Debug, Clone)]
 pub struct ParametricRun {
-    /// Steady state of the smooth-rail march (fundamental fitted at the
-    /// corrugation frequency, as the run's).
-    pub steady: SteadyState,
-    /// Its time history.
-    pub history: TimeHistory,
-    /// Samples of one common period of the steady window of the smooth-rail
-    /// march: its first index and length.
-    pub window: (usize, usize),
+    /// How the state was obtained (a smooth march also when the harmonic
+    /// balance was asked for but the corrugation frequency is a harmonic of
+    /// the support passing, whose parametric part the run's fundamental
+    /// must then lose).
+    pub method: ParametricState,
+    /// Largest contact force of the parametric steady state, N.
+    pub q_max: f64,
+    /// Smallest contact force of the parametric steady state, N.
+    pub q_min: f64,
+    /// Its phasor at the corrugation frequency, N (zero by harmonic
+    /// balance: the parametric force has the support-passing harmonics
+    /// only), taken out of the run's fundamental.
+    pub force_fundamental: Complex64,
+    /// The force harmonics of the harmonic balance, `Q(t) = Q0 + sum_n D_n
+    /// e^{i n Omega_L t}`, N, `n = -P..P` (index `n + P`); empty after a
+    /// smooth march.
+    pub balance: Vec<Complex64>,
+    /// The smooth-rail march ([`ParametricState::SmoothMarch`] only).
+    pub smooth: Option<SmoothRail>,
     /// The frequency domain with sidebands at the corrugation frequency
     /// about the parametric state, per unit roughness phasor.
     pub sidebands: Sidebands,
+}
+
+/// The smooth-rail march of [`ParametricState::SmoothMarch`].
+#[derive(Debug, Clone)]
+pub struct SmoothRail {
+    /// Its steady state (fundamental fitted at the corrugation frequency,
+    /// as the run's).
+    pub steady: SteadyState,
+    /// Its time history.
+    pub history: TimeHistory,
+    /// Samples of one common period of its steady window: the first index
+    /// and the length.
+    pub window: (usize, usize),
+}
+
+impl ParametricRun {
+    /// The parametric contact force at time `t` (s, the run's clock), N:
+    /// the smooth march's sample nearest `t` (clamped to its record), or
+    /// the harmonic balance's series at `Omega_L t`.
+    pub fn force_at(&self, t: f64, q0: f64) -> f64 {
+        match &self.smooth {
+            Some(s) => {
+                let h = &s.history;
+                let i = (t / h.dt).round().max(0.0) as usize;
+                h.q[i.min(h.q.len().saturating_sub(1))]
+            }
+            None => balance_force(&self.balance, q0, self.sidebands.omega_l * t),
+        }
+    }
+}
+
+/// `Q0 + sum_n D_n e^{i n theta}` (N) of the balance harmonics `d`
+/// (`n = -P..P`, index `n + P`) at the bay phase `theta` (rad).
+pub fn balance_force(d: &[Complex64], q0: f64, theta: f64) -> f64 {
+    let p = (d.len() / 2) as i64;
+    q0 + d
+        .iter()
+        .zip(-p..=p)
+        .map(|(dn, n)| (dn * Complex64::from_polar(1.0, n as f64 * theta)).re)
+        .sum::<f64>()
+}
+
+/// Samples per force harmonic and bay of the search for the extrema of
+/// the balance's force (then refined by a parabola through the three
+/// samples about each: the error left is far below the balance's own).
+const EXTREMA_SAMPLES_PER_HARMONIC: usize = 64;
+
+/// The largest and smallest of [`balance_force`] over a bay, N.
+pub fn balance_extrema(d: &[Complex64], q0: f64) -> (f64, f64) {
+    let n = EXTREMA_SAMPLES_PER_HARMONIC * d.len().max(1);
+    let h = std::f64::consts::TAU / n as f64;
+    let q: Vec<f64> = (0..n).map(|i| balance_force(d, q0, i as f64 * h)).collect();
+    let refine = |i: usize, sign: f64| -> f64 {
+        let (a, b, c) = (q[(i + n - 1) % n], q[i], q[(i + 1) % n]);
+        let den = a - 2.0 * b + c;
+        if den * sign >= 0.0 {
+            return b; // not a strict extremum of the parabola
+        }
+        let x = (0.5 * (a - c) / den).clamp(-1.0, 1.0);
+        balance_force(d, q0, (i as f64 + x) * h)
+    };
+    let imax = (0..n).max_by(|&i, &j| q[i].total_cmp(&q[j])).unwrap_or(0);
+    let imin = (0..n).min_by(|&i, &j| q[i].total_cmp(&q[j])).unwrap_or(0);
+    (
+        refine(imax, 1.0).max(q[imax]),
+        refine(imin, -1.0).min(q[imin]),
+    )
 }
 
 /// The periodic-track response of `pg` on the engines: `base` on the
@@ -156,11 +236,12 @@ pub(super) fn periodic_consistency(
             let t = k as f64 * dt;
             let mut direct = pg.quasi_static_variation(q_ref, t);
             for p in 0..=m {
+                // w^p_i q_{k-i}, i <= k, over the stored support
                 let w = pg.weights(p);
-                let sum: Complex64 = w[..=k]
+                let sum: Complex64 = w
                     .iter()
-                    .rev()
-                    .zip(&q[..=k])
+                    .take(k + 1)
+                    .zip(q[..=k].iter().rev())
                     .map(|(g, qj)| g * (qj - q_ref))
                     .sum();
                 let e = Complex64::from_polar(1.0, p as f64 * pg.support_passing_rad_s() * t);

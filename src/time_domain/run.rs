@@ -5,20 +5,21 @@
 use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Instant;
 
+use num_complex::Complex64;
 use serde::Serialize;
 
 use super::march::{march, march_steps, ContactResponse, KernelResponse, MarchContact, MarchStats};
-pub use super::periodic::ParametricRun;
-use super::periodic::{harmonic_plan, periodic_consistency, periodic_response};
+use super::periodic::{balance_extrema, harmonic_plan, periodic_consistency, periodic_response};
+pub use super::periodic::{ParametricRun, SmoothRail};
 use super::settings::ResolvedRun;
-use super::{Engine, RunSettings};
+use super::{Engine, ParametricState, RunSettings};
 use crate::analysis::{
     steady_state_fitted, transient_stats, Record, SteadyMonitor, SteadyState, TransientStats,
 };
 use crate::convolution::{DirectConvolution, FastConvolution, FastConvolutionPlan};
 use crate::error::{Error, NumericalError};
 use crate::excitation::{Excitation, HarmonicCorrugation};
-use crate::frequency::sidebands::{compliance_coefficients, sideband_response};
+use crate::frequency::sidebands::{balance_compliance, compliance_coefficients, sideband_response};
 use crate::green::{
     wheel_response, wheel_weights, GreenDiagnostics, GreenOptions, Kernels, PeriodicGreen,
 };
@@ -246,6 +247,10 @@ fn direct(kernel: &[f64], capacity: usize) -> Result<DirectConvolution<'_>, Erro
 /// reference case begins after 0.23 of it, at 30 m/s after 0.35) plus
 /// [`FIRST_STAGE_CYCLES`] cycles; each further stage doubles it.
 const FIRST_STAGE_DECAY_FRACTION: f64 = 0.25;
+/// The corrugation frequency counts as a harmonic of the support passing
+/// when their ratio is within this (relative) of a whole number: a
+/// wavelength typed as `L / k` to 12 digits.
+const COMMENSURATE_REL: f64 = 1e-9;
 /// Cycles the first stage adds for the steady window.
 const FIRST_STAGE_CYCLES: f64 = 24.0;
 
@@ -357,14 +362,23 @@ impl<'s> Solver<'s> {
             let mut harmonic_plans = Vec::new();
             if let Some(pg) = &self.periodic {
                 for p in 1..=pg.harmonics() as i64 {
-                    let w = &pg.weights(p)[..capacity];
-                    let re: Vec<f64> = w.iter().map(|z| z.re).collect();
-                    let im: Vec<f64> = w.iter().map(|z| z.im).collect();
+                    // the kernel parts over the capacity (zero beyond the
+                    // support, which is all that is stored)
+                    let w = pg.weights(p);
+                    let len = w.len().min(capacity);
+                    let mut re = vec![0.0; capacity];
+                    let mut im = vec![0.0; capacity];
+                    for ((r, i), z) in re.iter_mut().zip(im.iter_mut()).zip(&w[..len]) {
+                        *r = z.re;
+                        *i = z.im;
+                    }
                     if self.run.engine == Engine::Fast {
+                        // the plan keeps what it needs; the parts are dropped
                         harmonic_plans
                             .push((harmonic_plan(&re, capacity)?, harmonic_plan(&im, capacity)?));
+                    } else {
+                        harmonics.push((re, im));
                     }
-                    harmonics.push((re, im));
                 }
             }
             stages.push(Arc::new(Stage {
@@ -586,7 +600,7 @@ impl<'s> Solver<'s> {
             Some(pg) => {
                 let par = self.parametric_state(pg, excitation, &m, f_rep, fit_period)?;
                 // the corrugation response: this run less the smooth one
-                let f_td = ss.force_fundamental - par.steady.force_fundamental;
+                let f_td = ss.force_fundamental - par.force_fundamental;
                 let fd = par.sidebands.at(0) * r_phasor;
                 (Some(par), f_td, fd)
             }
@@ -633,8 +647,8 @@ impl<'s> Solver<'s> {
             march_time_s: m.march_time,
             analysis_time_s: analysis_time,
             wall_time_s: self.setup_time + m.started.elapsed().as_secs_f64(),
-            q_parametric_max_n: parametric.as_ref().map(|p| p.steady.q_max),
-            q_parametric_min_n: parametric.as_ref().map(|p| p.steady.q_min),
+            q_parametric_max_n: parametric.as_ref().map(|p| p.q_max),
+            q_parametric_min_n: parametric.as_ref().map(|p| p.q_min),
             support_passing_frequency_hz: self
                 .periodic
                 .as_ref()
@@ -659,10 +673,11 @@ impl<'s> Solver<'s> {
     }
 
     /// The parametric steady state of the run `marched` on the periodic
-    /// track `pg`: the same case on a smooth rail (reused when the
-    /// excitation is smooth), its steady state over cycles of `1 / f_rep`
-    /// with the fundamentals at `1 / fit_period`, and the sideband model at
-    /// the excitation's fundamental about it.
+    /// track `pg` by the run's [`ParametricState`] method, and the sideband
+    /// model at the excitation's fundamental (`1 / fit_period`) about it.
+    /// The harmonic balance falls back to the smooth march when the
+    /// fundamental is a harmonic of the support passing (the parametric
+    /// force then has a part at it, which the march's fit measures).
     fn parametric_state(
         &self,
         pg: &PeriodicGreen,
@@ -672,6 +687,31 @@ impl<'s> Solver<'s> {
         fit_period: f64,
     ) -> Result<ParametricRun, Error> {
         let r = &self.run;
+        let pt =
+            self.system
+                .track()
+                .periodic()
+                .ok_or_else(|| crate::ParameterError::Inconsistent {
+                    parameter: "track".into(),
+                    reason: "periodic kernels on a continuous track".into(),
+                })?;
+        let omega = 2.0 * std::f64::consts::PI / fit_period;
+        let commensurate = is_support_harmonic(omega, pg.support_passing_rad_s());
+        if r.parametric_state == ParametricState::HarmonicBalance && !commensurate {
+            let m = pg.harmonics();
+            let (c, d) = balance_compliance(self.system, pt, r.velocity, m, m)?;
+            let (q_max, q_min) = balance_extrema(&d, marched.q0);
+            let sidebands = sideband_response(self.system, pt, omega, r.velocity, &c)?;
+            return Ok(ParametricRun {
+                method: ParametricState::HarmonicBalance,
+                q_max,
+                q_min,
+                force_fundamental: Complex64::new(0.0, 0.0),
+                balance: d,
+                smooth: None,
+                sidebands,
+            });
+        }
         let smooth = excitation.lines().iter().all(|l| l.phasor_m.norm() == 0.0);
         let own;
         let history = if smooth {
@@ -699,14 +739,6 @@ impl<'s> Solver<'s> {
         let len = ((1.0 / f_rep) / r.dt).round() as usize;
         let n = history.q.len();
         let a = n.saturating_sub(len + 1);
-        let pt =
-            self.system
-                .track()
-                .periodic()
-                .ok_or_else(|| crate::ParameterError::Inconsistent {
-                    parameter: "track".into(),
-                    reason: "periodic kernels on a continuous track".into(),
-                })?;
         let c = compliance_coefficients(
             &history.q[a..a + len],
             a as f64 * r.dt,
@@ -715,12 +747,18 @@ impl<'s> Solver<'s> {
             self.system.contact().hertz_constant(),
             pg.harmonics(),
         )?;
-        let omega = 2.0 * std::f64::consts::PI / fit_period;
         let sidebands = sideband_response(self.system, pt, omega, r.velocity, &c)?;
         Ok(ParametricRun {
-            steady,
-            history: history.clone(),
-            window: (a, len),
+            method: ParametricState::SmoothMarch,
+            q_max: steady.q_max,
+            q_min: steady.q_min,
+            force_fundamental: steady.force_fundamental,
+            balance: Vec::new(),
+            smooth: Some(SmoothRail {
+                steady,
+                history: history.clone(),
+                window: (a, len),
+            }),
             sidebands,
         })
     }
@@ -741,6 +779,13 @@ impl<'s> Solver<'s> {
             history: m.history,
         })
     }
+}
+
+/// Whether `omega` is (within [`COMMENSURATE_REL`]) a whole multiple
+/// `n >= 1` of the support-passing frequency `omega_l` (both rad/s).
+fn is_support_harmonic(omega: f64, omega_l: f64) -> bool {
+    let ratio = omega / omega_l;
+    ratio.round() >= 1.0 && (ratio - ratio.round()).abs() <= COMMENSURATE_REL * ratio
 }
 
 /// Marches all the steps of `drive`, or, with a monitor, cycle by cycle
@@ -847,4 +892,20 @@ pub fn run(system: &System, settings: &RunSettings) -> Result<RunResult, Error> 
     let resolved = settings.resolve(system)?;
     let solver = Solver::new(system, resolved)?;
     solver.run(settings.amplitude)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_support_harmonic;
+
+    #[test]
+    fn support_harmonics_are_whole_multiples() {
+        let wl = 2.0 * std::f64::consts::PI * 84.0 / 0.65;
+        assert!(is_support_harmonic(8.0 * wl, wl));
+        // the wavelength L / 8 typed to 12 digits
+        assert!(is_support_harmonic(wl * 0.65 / 0.081250000000, wl));
+        // the default 80 mm on 0.65 m: 8.125 bays per wavelength
+        assert!(!is_support_harmonic(wl * 0.65 / 0.08, wl));
+        assert!(!is_support_harmonic(0.5 * wl, wl));
+    }
 }

@@ -10,7 +10,7 @@
 use serde::Serialize;
 
 use super::names;
-use super::Engine;
+use super::{Engine, ParametricState};
 use crate::error::{fmt_value, positive, Error, ParameterError};
 use crate::excitation::{Excitation, HarmonicCorrugation};
 use crate::system::System;
@@ -67,6 +67,9 @@ pub struct RunSettings {
     /// at most this fraction of `|alpha_0|` (see
     /// [`crate::green::periodic::truncation_tails`]).
     pub track_harmonics_tolerance: f64,
+    /// How the parametric steady state of a periodic track is obtained;
+    /// unused on a continuous track.
+    pub parametric_state: ParametricState,
 }
 
 impl RunSettings {
@@ -256,6 +259,7 @@ impl RunSettings {
             },
             track_harmonics: harmonics.map(|h| h.0),
             harmonics_truncation: harmonics.map(|h| h.1),
+            parametric_state: self.parametric_state,
         })
     }
 }
@@ -412,6 +416,9 @@ pub struct ResolvedRun {
     pub track_harmonics: Option<usize>,
     /// The left-out harmonics relative to `|alpha_0|` (`None`: continuous).
     pub harmonics_truncation: Option<f64>,
+    /// How the parametric steady state of a periodic track is obtained.
+    #[serde(skip)]
+    pub parametric_state: ParametricState,
 }
 
 impl ResolvedRun {

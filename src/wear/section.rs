@@ -422,8 +422,14 @@ pub fn wear_pass_filtered(
     // passing (the same march without roughness, same steps), taken out of
     // the roughness change (its mean stays in the lowering)
     let parametric = match &r.parametric {
-        Some(par) if par.history.q.len() >= end => {
-            let w0 = law.wear_profile(&at_samples(&par.history.q), section.spacing, true);
+        Some(par)
+            if par
+                .smooth
+                .as_ref()
+                .is_some_and(|s| s.history.q.len() >= end) =>
+        {
+            let q_smooth = par.smooth.as_ref().map_or(&[][..], |s| &s.history.q[..]);
+            let w0 = law.wear_profile(&at_samples(q_smooth), section.spacing, true);
             let m0 = w0.iter().sum::<f64>() / n as f64;
             for (w, p) in wear.iter_mut().zip(&w0) {
                 *w -= p - m0;

@@ -16,7 +16,7 @@ use crate::config::Config;
 use crate::error::Error;
 use crate::frequency::sidebands::parametric_harmonic_balance;
 use crate::system::System;
-use crate::time_domain::{RunSettings, Solver};
+use crate::time_domain::{ParametricState, RunSettings, Solver};
 
 /// The discrete presets of the cross-validation.
 pub(crate) const PRESETS: [&str; 2] = ["slab-discrete", "ballasted-discrete"];
@@ -112,16 +112,22 @@ fn compute_config(cfg: &Config, v: f64) -> Result<PeriodicCheck, Error> {
     let mut settings = RunSettings::from_config(cfg);
     settings.velocity = v;
     settings.amplitude = SMALL_AMPLITUDE_M;
+    // the time-domain corrugation response is the run less the smooth-rail
+    // march of the same plan (the definition)
+    settings.parametric_state = ParametricState::SmoothMarch;
     let resolved = settings.resolve(&system)?;
     let solver = Solver::new(&system, resolved)?;
     let run = solver.run(SMALL_AMPLITUDE_M)?;
     let par = run.parametric.as_ref().ok_or_else(|| {
         Error::Config("a run on a discrete preset without its parametric state".into())
     })?;
+    let smooth = par.smooth.as_ref().ok_or_else(|| {
+        Error::Config("the smooth-rail march was asked for but not marched".into())
+    })?;
     let dt = resolved.dt;
     let omega = TWO_PI * resolved.excitation_hz;
     let omega_l = par.sidebands.omega_l;
-    let (a0, len) = par.window;
+    let (a0, len) = smooth.window;
     // the same window length (one common period) at the end of the run
     let n = run.history.q.len();
     let a1 = n.saturating_sub(len + 1);
@@ -132,7 +138,7 @@ fn compute_config(cfg: &Config, v: f64) -> Result<PeriodicCheck, Error> {
         let w = omega + p as f64 * omega_l;
         let i = (p + 2) as usize;
         td[i] = phasor_at(&run.history.q[a1..a1 + len], a1, dt, w)
-            - phasor_at(&par.history.q[a0..a0 + len], a0, dt, w);
+            - phasor_at(&smooth.history.q[a0..a0 + len], a0, dt, w);
         fd[i] = par.sidebands.at(p) * r_phasor;
     }
     let m = resolved.track_harmonics.unwrap_or(0);
@@ -150,7 +156,10 @@ fn compute_config(cfg: &Config, v: f64) -> Result<PeriodicCheck, Error> {
         m,
     )?;
     let pb = (hb.len() / 2) as i64;
-    let dq: Vec<f64> = par.history.q[a0..a0 + len].iter().map(|q| q - q0).collect();
+    let dq: Vec<f64> = smooth.history.q[a0..a0 + len]
+        .iter()
+        .map(|q| q - q0)
+        .collect();
     let mut parametric_td = [Complex64::new(0.0, 0.0); 2];
     let mut parametric_hb = [Complex64::new(0.0, 0.0); 2];
     for k in 1..=2i64 {
@@ -160,7 +169,7 @@ fn compute_config(cfg: &Config, v: f64) -> Result<PeriodicCheck, Error> {
     Ok(PeriodicCheck {
         td,
         fd,
-        parametric: (par.steady.q_max, par.steady.q_min),
+        parametric: (par.q_max, par.q_min),
         harmonics: m,
         parametric_td,
         parametric_hb,

@@ -10,7 +10,7 @@ use super::{arg, m_detail, m_exp, Measured, TWO_PI};
 use crate::config::Config;
 use crate::error::{Error, NumericalError};
 use crate::system::System;
-use crate::time_domain::{RunSettings, Solver};
+use crate::time_domain::{ParametricState, RunSettings, Solver};
 use crate::wear::{apply_wear, GrowthModel};
 
 /// The configuration of the slab-track cases: the one under test if its
@@ -405,6 +405,8 @@ fn loop_band_growth(cfg: &mut Config, spec: &CaseSpec, what: &str) -> Result<Mea
     let initial = RailSection::new(h, heights, shortest)?;
     let mut s = RunSettings::from_config(cfg);
     s.velocity = v;
+    // as the wear loop: the smooth rail's wear is taken out sample by sample
+    s.parametric_state = ParametricState::SmoothMarch;
     let solver = Solver::new(&system, s.resolve_for(&system, &initial)?)?;
     let centres = initial.band_centres_per_m();
     let mut section = initial.clone();
