@@ -14,7 +14,7 @@ use wheelrail::frequency::contact_resonance_hz;
 use wheelrail::output::{csv_table, ensure_dir, write_atomic};
 use wheelrail::report::plot::{render_heat_map, HeatMap, Series, Style};
 use wheelrail::system::System;
-use wheelrail::wear::{GrowthMap, GrowthModel, GrowthPoint};
+use wheelrail::wear::{DiscreteTransfer, GrowthMap, GrowthModel, GrowthPoint};
 
 use super::map::{map_grid, parse_velocity_range, parse_wavelength_range};
 
@@ -29,8 +29,8 @@ struct TrafficRow {
 
 /// The contact resonance `f_res(V)` (Hz) at every velocity: on a continuous
 /// track the peak of `|dQ/r|` (as `map` draws it); on a discrete track the
-/// wavelength of the largest bay-averaged `|dQ/r|` of the grid row
-/// (`f = V / lambda`, to the grid's resolution).
+/// wavelength of the largest `|D_0 / r|` of the grid row (the fundamental
+/// of the sideband model; `f = V / lambda`, to the grid's resolution).
 fn resonances(system: &System, map: &GrowthMap) -> Vec<(f64, f64)> {
     let nl = map.wavelengths_m.len();
     if system.track().periodic().is_some() {
@@ -63,6 +63,20 @@ pub(super) fn with_filter(model: GrowthModel<'_>, filter: ContactFilter) -> Grow
     }
 }
 
+/// The force transfer of `growth` and `wear-loop` on a discrete track: the
+/// sidebands of docs/model.md §11.5 with `P = M`, `M` as the time domain
+/// chooses it (`solver.track_harmonics`, else the smallest meeting
+/// `solver.track_harmonics_tolerance`).
+pub(super) fn discrete_transfer(cfg: &Config) -> DiscreteTransfer {
+    DiscreteTransfer::Sidebands {
+        harmonics: cfg.solver.track_harmonics.map(|m| m as usize),
+        harmonics_tolerance: cfg.solver.track_harmonics_tolerance,
+    }
+}
+
+/// Columns of `growth.csv` only a discrete track has.
+const DISCRETE_ONLY: &[&str] = &["growth_rate_bay_averaged"];
+
 /// `wheelrail growth`.
 pub fn growth_command(
     cfg: Config,
@@ -84,7 +98,10 @@ pub fn growth_command(
     }
     let filter = cfg.excitation.filter(&cfg.contact)?;
     let filter_name = filter.name();
-    let model = with_filter(GrowthModel::new(&system, law), filter);
+    let model = with_filter(
+        GrowthModel::new(&system, law).with_discrete_transfer(discrete_transfer(&cfg)),
+        filter,
+    );
     let start = Instant::now();
     let map = model.map(&grid.velocities_m_per_s, &grid.wavelengths_m)?;
     let map_time = start.elapsed().as_secs_f64();
@@ -142,7 +159,7 @@ pub fn growth_command(
             "creep_force_n": law.creep_force(patch.static_load_n()),
             "contact_filter": filter_name,
         },
-        "track": if f_pp.is_some() { "discrete (bay-averaged rate; range along the bay in growth.csv; no sidebands)" } else { "continuous" },
+        "track": if f_pp.is_some() { "discrete (rate with the sidebands about the parametric state and the wear law along the bay; bay-averaged rate without sidebands and the range along the bay in growth.csv)" } else { "continuous" },
         "grid": {
             "velocities_m_per_s": &grid.velocities_m_per_s,
             "wavelengths_m": &grid.wavelengths_m,
@@ -168,7 +185,11 @@ pub fn growth_command(
         ensure_dir(dir)?;
         write_atomic(
             &dir.join("growth.csv"),
-            csv_table::<GrowthPoint, _, _>(&map.points, &[])?.as_bytes(),
+            csv_table::<GrowthPoint, _, _>(
+                &map.points,
+                if f_pp.is_some() { &[] } else { DISCRETE_ONLY },
+            )?
+            .as_bytes(),
         )?;
         if let Some(rates) = &traffic_rates {
             let rows: Vec<TrafficRow> = rates
@@ -197,7 +218,7 @@ pub fn growth_command(
                 .points
                 .iter()
                 .map(|p| {
-                    json!({
+                    let mut row = json!({
                         "velocity_m_per_s": p.velocity_m_per_s,
                         "wavelength_m": p.wavelength_m,
                         "growth_rate_per_passage": p.growth_rate_per_passage,
@@ -205,7 +226,11 @@ pub fn growth_command(
                         "force_phase_deg": p.force_phase_deg,
                         "growth_rate_bay_min": p.growth_rate_bay_min,
                         "growth_rate_bay_max": p.growth_rate_bay_max,
-                    })
+                    });
+                    if f_pp.is_some() {
+                        row["growth_rate_bay_averaged"] = p.growth_rate_bay_averaged.into();
+                    }
+                    row
                 })
                 .collect();
             m.insert("rows".into(), rows.into());
@@ -220,7 +245,7 @@ pub fn growth_command(
             map_time,
             rayon::current_num_threads(),
             if f_pp.is_some() {
-                "discrete track, bay-averaged"
+                "discrete track, with sidebands"
             } else {
                 "continuous track"
             }

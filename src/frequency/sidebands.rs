@@ -113,6 +113,54 @@ pub fn sideband_response(
     let p = (c.len() - 1) / 4;
     let omega_l = 2.0 * PI * v / pt.spacing_m();
     let a = operator(system, pt, omega, v, c, p)?;
+    solve_sidebands(a, omega, omega_l, p)
+}
+
+/// [`sideband_response`] with the receptance harmonics given:
+/// `harmonics[n + P]` holds `alpha_j(Omega + n Omega_L, V)`, `j = -2P..2P`
+/// (index `j + 2P`, m/N, as [`PeriodicTrack::receptance_harmonics`] with
+/// `2P` harmonics returns them) for `n = -P..P`, `omega_l` the
+/// support-passing frequency (rad/s). The same system as
+/// [`sideband_response`], for a caller that has computed the harmonics of
+/// many frequencies at once (e.g. by
+/// [`PeriodicTrack::receptance_harmonics_grid`]).
+///
+/// # Errors
+/// [`ParameterError::Inconsistent`] if `harmonics` does not hold `2P + 1`
+/// lists of `4P + 1` values; [`NumericalError`] if the system is singular.
+pub fn sideband_response_with_harmonics(
+    system: &System,
+    omega: f64,
+    omega_l: f64,
+    c: &[Complex64],
+    harmonics: &[Vec<Complex64>],
+) -> Result<Sidebands, Error> {
+    let p = (c.len() - 1) / 4;
+    if harmonics.len() != 2 * p + 1 || harmonics.iter().any(|h| h.len() != 4 * p + 1) {
+        return Err(ParameterError::Inconsistent {
+            parameter: "sideband receptance harmonics".into(),
+            reason: format!(
+                "{} lists given, {} wanted of {} harmonics each",
+                harmonics.len(),
+                2 * p + 1,
+                4 * p + 1
+            ),
+        }
+        .into());
+    }
+    let a = operator_with(system, omega, omega_l, c, p, |n| {
+        Ok(harmonics[(n + p as i64) as usize].clone())
+    })?;
+    solve_sidebands(a, omega, omega_l, p)
+}
+
+/// Solves the assembled sideband system for the unit roughness phasor.
+fn solve_sidebands(
+    a: DMatrix<Complex64>,
+    omega: f64,
+    omega_l: f64,
+    p: usize,
+) -> Result<Sidebands, Error> {
     let nn = 2 * p + 1;
     let mut rhs = DVector::<Complex64>::zeros(nn);
     rhs[p] = Complex64::new(1.0, 0.0);
@@ -134,12 +182,27 @@ fn operator(
     p: usize,
 ) -> Result<DMatrix<Complex64>, Error> {
     let omega_l = 2.0 * PI * v / pt.spacing_m();
+    operator_with(system, omega, omega_l, c, p, |n| {
+        pt.receptance_harmonics(omega + n as f64 * omega_l, v, 2 * p)
+    })
+}
+
+/// The matrix of [`operator`] with the harmonics `alpha_j(Omega_n, V)`,
+/// `j = -2P..2P`, of row block `n` from `harmonics(n)`.
+fn operator_with(
+    system: &System,
+    omega: f64,
+    omega_l: f64,
+    c: &[Complex64],
+    p: usize,
+    mut harmonics: impl FnMut(i64) -> Result<Vec<Complex64>, Error>,
+) -> Result<DMatrix<Complex64>, Error> {
     let nn = 2 * p + 1;
     let pi = p as i64;
     let mut a = DMatrix::<Complex64>::zeros(nn, nn);
     for n in -pi..=pi {
         let w_n = omega + n as f64 * omega_l;
-        let h = pt.receptance_harmonics(w_n, v, 2 * p)?;
+        let h = harmonics(n)?;
         for m in -pi..=pi {
             let (i, j) = ((m + pi) as usize, (n + pi) as usize);
             a[(i, j)] = h[(m - n + 2 * pi) as usize] + c[(m - n + 2 * pi) as usize];
@@ -363,15 +426,24 @@ pub fn balance_compliance(
     let omega_l = 2.0 * PI * v / pt.spacing_m();
     let n = COMPLIANCE_SAMPLES_PER_HARMONIC * (2 * pb.max(2 * p) + 1);
     let dt = 2.0 * PI / omega_l / n as f64;
-    let pbi = pb as i64;
-    let q: Vec<f64> = (0..n)
+    let q = parametric_force_samples(&d, q0, n);
+    let c = compliance_coefficients(&q, 0.0, dt, omega_l, system.contact().hertz_constant(), p)?;
+    Ok((c, d))
+}
+
+/// The parametric force `Q(theta_i) = Q0 + sum_n Re{D_n e^{i n theta_i}}`,
+/// N, at the `n` phases `theta_i = 2 pi i / n` of one bay (`theta =
+/// Omega_L t`), from the force harmonics `d` (N, `n = -P..P`, index
+/// `n + P`, as [`parametric_harmonic_balance`] and [`balance_compliance`]
+/// return them) and the static load `q0` (N).
+pub fn parametric_force_samples(d: &[Complex64], q0: f64, n: usize) -> Vec<f64> {
+    let pbi = (d.len() / 2) as i64;
+    (0..n)
         .map(|i| {
             let th = 2.0 * PI * i as f64 / n as f64;
             q0 + (-pbi..=pbi)
                 .map(|k| (d[(k + pbi) as usize] * Complex64::from_polar(1.0, k as f64 * th)).re)
                 .sum::<f64>()
         })
-        .collect();
-    let c = compliance_coefficients(&q, 0.0, dt, omega_l, system.contact().hertz_constant(), p)?;
-    Ok((c, d))
+        .collect()
 }

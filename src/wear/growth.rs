@@ -16,8 +16,18 @@
 //! `x = j L / (2 BAY_POSITIONS)` from a support to mid-span (the bay is
 //! symmetric): the rate a wheel would give if the receptance of its
 //! position acted alone (the `V -> 0` reading of the harmonics, §11.3).
-//! The sidebands of §11.5 are not included; their hook is
-//! [`DiscreteTransfer`] / [`GrowthModel::discrete_force_per_roughness`].
+//!
+//! With [`DiscreteTransfer::Sidebands`] the rate of a discrete track is the
+//! one with the sidebands of §11.5 (docs/model.md §13, "the growth rate
+//! with sidebands"): the force harmonics `D_p` at `k + 2 pi p / L` about
+//! the parametric state of the harmonic balance
+//! ([`crate::frequency::sidebands::sideband_response_with_harmonics`]),
+//! folded back onto `k` by the Fourier coefficients along the bay of the
+//! linearised wear law at the parametric force
+//! ([`WearLaw::linear_response`]):
+//! `G = -H_c(k) Re{ sum_p K_{-p}(k) D_p / r^ }` ([`sideband_growth_rate`]).
+//! The bay-averaged rate stays beside it
+//! ([`GrowthPoint::growth_rate_bay_averaged`]).
 
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -25,6 +35,9 @@ use serde::Serialize;
 
 use super::law::WearLaw;
 use crate::error::{Error, ParameterError};
+use crate::frequency::sidebands::{
+    balance_compliance, parametric_force_samples, sideband_response_with_harmonics, Sidebands,
+};
 use crate::system::System;
 
 /// The contact filter `H_c(k)`: the wavenumber `k` (rad/m) to a
@@ -57,17 +70,96 @@ pub fn growth_rate(c_f: f64, h_w: f64, h_c: f64, force_per_roughness: Complex64)
 }
 
 /// How the force transfer on a discretely supported track is formed.
-///
-/// Hook for the sidebands (docs/model.md §11.5, issue 12): a variant
-/// `Sidebands { harmonics }` that solves the linear system over the
-/// harmonics for the fundamental `D_0 / r^` goes here, evaluated in
-/// [`GrowthModel::discrete_force_per_roughness`]; nothing else changes.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub enum DiscreteTransfer {
     /// `1 / (alpha_w + alpha_0(Omega, V) + 1/k_H)`: the bay-averaged moving
-    /// receptance, no sidebands.
+    /// receptance about the static load, no sidebands, with the wear law at
+    /// `Q0` (the rate of [`GrowthModel::new`]).
     #[default]
     BayAveraged,
+    /// The sidebands of docs/model.md §11.5 about the parametric state of
+    /// the harmonic balance, with the wear law along the bay at the
+    /// parametric force (docs/model.md §13): `P = M` sidebands each side,
+    /// `M` the rail harmonics.
+    Sidebands {
+        /// `M` (and `P`); `None`: per velocity the smallest `M` whose
+        /// left-out harmonics meet `harmonics_tolerance`
+        /// ([`crate::time_domain::settings::resolve_harmonics`], the rule of
+        /// the time domain).
+        harmonics: Option<usize>,
+        /// The accuracy of the automatic `M` (fraction of `|alpha_0|`).
+        harmonics_tolerance: f64,
+    },
+}
+
+impl DiscreteTransfer {
+    /// The sideband model with the automatic `M` of the default accuracy
+    /// ([`crate::green::periodic::DEFAULT_TRACK_HARMONICS_ACCURACY`]).
+    pub fn sidebands() -> Self {
+        DiscreteTransfer::Sidebands {
+            harmonics: None,
+            harmonics_tolerance: crate::green::periodic::DEFAULT_TRACK_HARMONICS_ACCURACY,
+        }
+    }
+}
+
+/// Bay samples per harmonic of the parametric force for the Fourier
+/// coefficients of the wear law along the bay (the law is a smooth function
+/// of the band-limited force: its coefficients converge geometrically; the
+/// same density as the compliance coefficients of
+/// [`crate::frequency::sidebands::balance_compliance`]).
+pub const WEAR_BAY_SAMPLES_PER_HARMONIC: usize = 16;
+
+/// The growth rate per passage with sidebands (docs/model.md §13):
+/// `G = -H_c Re{ sum_{p=-P..P} K_{-p} D_p / r^ }`, with `h_c` the contact
+/// filter at `k`, `kernel[j + P]` the Fourier coefficient `K_j(k)` (m/N,
+/// `j = -P..P`) along the bay of the linearised wear law at the parametric
+/// force ([`wear_kernel_coefficients`]) and `D_p / r^` (N/m) the force
+/// harmonics of the sideband model at `k + 2 pi p / L`. With a bay-constant
+/// law (`K_j = c_F H_w delta_j0`) it is [`growth_rate`] of `D_0`.
+///
+/// ```
+/// use num_complex::Complex64;
+/// use wheelrail::frequency::sidebands::Sidebands;
+/// let z = Complex64::new(0.0, 0.0);
+/// let d0 = Complex64::from_polar(1e9, -2.0);
+/// let sb = Sidebands { omega: 1e3, omega_l: 1e2, force_per_roughness: vec![z, d0, z] };
+/// let k = [z, Complex64::new(2e-14, 0.0), z];
+/// let g = wheelrail::wear::growth::sideband_growth_rate(0.9, &k, &sb);
+/// assert_eq!(g, wheelrail::wear::growth_rate(2e-14, 1.0, 0.9, d0));
+/// ```
+pub fn sideband_growth_rate(h_c: f64, kernel: &[Complex64], sidebands: &Sidebands) -> f64 {
+    let p = sidebands.sidebands() as i64;
+    let pk = (kernel.len() / 2) as i64;
+    let mut s = Complex64::new(0.0, 0.0);
+    for q in -p..=p {
+        if q.abs() <= pk {
+            s += kernel[(pk - q) as usize] * sidebands.at(q);
+        }
+    }
+    -h_c * s.re
+}
+
+/// The Fourier coefficients `K_j(k) = mean_i K(k, Q_p(theta_i)) e^{-i j
+/// theta_i}`, `j = -P..P` (index `j + P`), m/N, of the linearised wear law
+/// [`WearLaw::linear_response`] at the wavenumber `k` (rad/m) along the bay,
+/// from the parametric force `q_p` (N) at the phases `theta_i = 2 pi i / n`
+/// of one bay ([`parametric_force_samples`]).
+pub fn wear_kernel_coefficients(law: &WearLaw, k: f64, q_p: &[f64], p: usize) -> Vec<Complex64> {
+    let n = q_p.len().max(1) as f64;
+    let g: Vec<f64> = q_p.iter().map(|&q| law.linear_response(k, q)).collect();
+    let pi = p as i64;
+    (-pi..=pi)
+        .map(|j| {
+            g.iter()
+                .enumerate()
+                .map(|(i, &x)| {
+                    Complex64::from_polar(x, -(j as f64) * 2.0 * std::f64::consts::PI * i as f64 / n)
+                })
+                .sum::<Complex64>()
+                / n
+        })
+        .collect()
 }
 
 /// One point of the growth map.
@@ -90,6 +182,10 @@ pub struct GrowthPoint {
     pub growth_rate_bay_min: f64,
     /// Discrete track: largest rate along the bay (else the rate).
     pub growth_rate_bay_max: f64,
+    /// The bay-averaged rate without sidebands
+    /// ([`DiscreteTransfer::BayAveraged`]); on a continuous track, and with
+    /// the bay-averaged transfer, the rate itself. Per passage.
+    pub growth_rate_bay_averaged: f64,
 }
 
 /// A growth map over velocities and wavelengths, `points[i * nl + j]` at
@@ -154,6 +250,18 @@ impl std::fmt::Debug for GrowthModel<'_> {
 }
 
 impl<'s> GrowthModel<'s> {
+    /// Sets how the force transfer of a discrete track is formed (no effect
+    /// on a continuous track).
+    pub fn with_discrete_transfer(mut self, discrete: DiscreteTransfer) -> Self {
+        self.discrete = discrete;
+        self
+    }
+
+    /// How the force transfer of a discrete track is formed.
+    pub fn discrete_transfer(&self) -> DiscreteTransfer {
+        self.discrete
+    }
+
     /// The model without a contact filter (`H_c = 1`), bay-averaged on a
     /// discrete track.
     pub fn new(system: &'s System, law: WearLaw) -> Self {
@@ -187,9 +295,11 @@ impl<'s> GrowthModel<'s> {
         self.law.wear_filter(k) * (self.filter)(k)
     }
 
-    /// The force transfer `dQ/r` (N/m) on a discrete track at `omega`
-    /// (rad/s) and `v` (m/s), as [`DiscreteTransfer`] says: the hook of the
-    /// sidebands.
+    /// The bay-averaged force transfer `dQ/r` (N/m) on a discrete track at
+    /// `omega` (rad/s) and `v` (m/s): `1 / (alpha_w + alpha_0(Omega, V) +
+    /// 1/k_H)` ([`DiscreteTransfer::BayAveraged`], whatever the model's
+    /// transfer; the sideband model's `D_p` come from
+    /// [`crate::frequency::sidebands::sideband_response`]).
     ///
     /// # Errors
     /// As [`crate::track::PeriodicTrack::receptance_harmonics`].
@@ -203,12 +313,8 @@ impl<'s> GrowthModel<'s> {
         };
         let k_h = self.system.contact().linear_stiffness();
         let wheel = self.system.wheel_receptance(omega);
-        match self.discrete {
-            DiscreteTransfer::BayAveraged => {
-                let a0 = pt.receptance_harmonics(omega, v, 0)?[0];
-                Ok(crate::frequency::force_per_roughness(wheel, a0, k_h))
-            }
-        }
+        let a0 = pt.receptance_harmonics(omega, v, 0)?[0];
+        Ok(crate::frequency::force_per_roughness(wheel, a0, k_h))
     }
 
     fn point_from(&self, v: f64, lambda: f64, dq: Complex64, range: (f64, f64)) -> GrowthPoint {
@@ -223,6 +329,7 @@ impl<'s> GrowthModel<'s> {
             force_phase_deg: dq.arg().to_degrees(),
             growth_rate_bay_min: range.0.min(g),
             growth_rate_bay_max: range.1.max(g),
+            growth_rate_bay_averaged: g,
         }
     }
 
@@ -255,7 +362,7 @@ impl<'s> GrowthModel<'s> {
             }
             Some(pt) => {
                 let spacing = pt.spacing_m();
-                wavelengths
+                let bay_averaged: Vec<GrowthPoint> = wavelengths
                     .iter()
                     .map(|&l| {
                         let w = tp * v / l;
@@ -273,9 +380,96 @@ impl<'s> GrowthModel<'s> {
                         }
                         Ok(self.point_from(v, l, dq, range))
                     })
-                    .collect()
+                    .collect::<Result<_, Error>>()?;
+                match self.discrete {
+                    DiscreteTransfer::BayAveraged => Ok(bay_averaged),
+                    DiscreteTransfer::Sidebands {
+                        harmonics,
+                        harmonics_tolerance,
+                    } => {
+                        let (m, _) = crate::time_domain::settings::resolve_harmonics(
+                            pt,
+                            v,
+                            harmonics,
+                            harmonics_tolerance,
+                        )?;
+                        let rows = self.sideband_rows(pt, v, wavelengths, m, m)?;
+                        Ok(bay_averaged
+                            .into_iter()
+                            .zip(rows)
+                            .map(|(ba, (g, d0))| GrowthPoint {
+                                growth_rate_per_passage: g,
+                                force_per_roughness_n_per_m: d0.norm(),
+                                force_phase_deg: d0.arg().to_degrees(),
+                                growth_rate_bay_min: ba.growth_rate_bay_min.min(g),
+                                growth_rate_bay_max: ba.growth_rate_bay_max.max(g),
+                                ..ba
+                            })
+                            .collect())
+                    }
+                }
             }
         }
+    }
+
+    /// The growth rate with sidebands and the fundamental `D_0 / r^` (N/m)
+    /// at `v` (m/s) for every wavelength (m) on the periodic track `pt`,
+    /// with `p` sidebands each side and `m` rail harmonics of the parametric
+    /// state (docs/model.md §13): the harmonic balance and the compliance
+    /// coefficients once ([`balance_compliance`]), the parametric force on
+    /// [`WEAR_BAY_SAMPLES_PER_HARMONIC`] samples per harmonic of the bay, the
+    /// receptance harmonics of every `Omega + n Omega_L` in one grid
+    /// ([`crate::track::PeriodicTrack::receptance_harmonics_grid`]), the
+    /// sideband system per wavelength
+    /// ([`sideband_response_with_harmonics`]) and [`sideband_growth_rate`]
+    /// with the wear law's coefficients along the bay
+    /// ([`wear_kernel_coefficients`]).
+    ///
+    /// # Errors
+    /// As [`balance_compliance`] (loss of contact in the parametric state)
+    /// and the receptance harmonics; [`crate::NumericalError`] for a
+    /// singular sideband system.
+    pub fn sideband_rows(
+        &self,
+        pt: &dyn crate::track::PeriodicTrack,
+        v: f64,
+        wavelengths: &[f64],
+        p: usize,
+        m: usize,
+    ) -> Result<Vec<(f64, Complex64)>, Error> {
+        let tp = 2.0 * std::f64::consts::PI;
+        let (c, d) = balance_compliance(self.system, pt, v, p, m)?;
+        let q0 = self.system.contact().static_load();
+        let ns = WEAR_BAY_SAMPLES_PER_HARMONIC * (2 * (d.len() / 2).max(2 * p) + 1);
+        let q_p = parametric_force_samples(&d, q0, ns);
+        let omega_l = tp * v / pt.spacing_m();
+        let pi = p as i64;
+        let nl = wavelengths.len();
+        // sideband n of wavelength j at index (n + P) nl + j: each block a
+        // sorted sweep for the grid's neighbour starts
+        let omegas: Vec<f64> = (-pi..=pi)
+            .flat_map(|n| {
+                wavelengths
+                    .iter()
+                    .map(move |&l| tp * v / l + n as f64 * omega_l)
+            })
+            .collect();
+        let h = pt.receptance_harmonics_grid(&omegas, v, 2 * p)?;
+        (0..nl)
+            .map(|j| {
+                let l = wavelengths[j];
+                let k = tp / l;
+                let hs: Vec<Vec<Complex64>> = (0..2 * p + 1)
+                    .map(|n| h[n * nl + j].clone())
+                    .collect();
+                let s = sideband_response_with_harmonics(self.system, k * v, omega_l, &c, &hs)?;
+                let kernel = wear_kernel_coefficients(&self.law, k, &q_p, p);
+                Ok((
+                    sideband_growth_rate((self.filter)(k), &kernel, &s),
+                    s.at(0),
+                ))
+            })
+            .collect()
     }
 
     /// The map over `velocities` (m/s) x `wavelengths` (m), parallel over
@@ -341,6 +535,84 @@ impl<'s> GrowthModel<'s> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Rounding of a sum of three products against one product.
+    const ROUNDING: f64 = 1e-15;
+    /// A mean of 64 equal values against the value, and the coefficients of
+    /// a constant (rounding of 64 terms, relative to the mean).
+    const MEAN_ROUNDING: f64 = 1e-12;
+    /// First-order coefficient of a 1e-3 modulation: the next term is third
+    /// order (relative 1e-6), the central difference of the reference 1e-9.
+    const MODULATION_TOL: f64 = 1e-4;
+
+    #[test]
+    fn sideband_rate_folds_the_sidebands_back() {
+        let z = Complex64::new(0.0, 0.0);
+        let d = [
+            Complex64::from_polar(2e8, 0.3),
+            Complex64::from_polar(1e9, -2.0),
+            Complex64::from_polar(3e8, -1.0),
+        ];
+        let sb = Sidebands {
+            omega: 1e3,
+            omega_l: 1e2,
+            force_per_roughness: d.to_vec(),
+        };
+        // a bay-constant law: only D_0 counts
+        let c0 = Complex64::new(2e-14, 0.0);
+        let g0 = sideband_growth_rate(1.0, &[z, c0, z], &sb);
+        assert!((g0 - growth_rate(2e-14, 1.0, 1.0, d[1])).abs() <= ROUNDING * g0.abs());
+        // K_{+1} folds D_{-1} back onto k, K_{-1} folds D_{+1}
+        let k1 = Complex64::from_polar(5e-15, 0.7);
+        let g = sideband_growth_rate(1.0, &[z, c0, k1], &sb);
+        let expect = g0 - (k1 * d[0]).re;
+        assert!((g - expect).abs() <= ROUNDING * g.abs(), "{g} vs {expect}");
+        let g = sideband_growth_rate(1.0, &[k1, c0, z], &sb);
+        let expect = g0 - (k1 * d[2]).re;
+        assert!((g - expect).abs() <= ROUNDING * g.abs(), "{g} vs {expect}");
+    }
+
+    #[test]
+    fn kernel_coefficients_of_a_modulated_force() {
+        use crate::wear::{HertzPatch, SlipLaw, WearParams};
+        let patch = HertzPatch::from_semi_axes(6e-3, 5e-3, 70e3).unwrap();
+        let law = WearLaw::new(
+            WearParams {
+                wear_coefficient_m3_per_j: 6.8e-13,
+                friction_coefficient: 0.3,
+                creepage: 0.002,
+                slip_law: SlipLaw::FullSlip,
+            },
+            patch,
+        )
+        .unwrap();
+        let k = 2.0 * std::f64::consts::PI / 0.04;
+        // a constant force: K_0 = c_F H_w, the others vanish
+        let flat = vec![70e3; 64];
+        let kc = wear_kernel_coefficients(&law, k, &flat, 2);
+        let c0 = law.depth_slope() * law.wear_filter(k);
+        assert!((kc[2].re / c0 - 1.0).abs() < MEAN_ROUNDING);
+        for j in [0, 1, 3, 4] {
+            assert!(kc[j].norm() < MEAN_ROUNDING * c0.abs(), "{j}: {}", kc[j]);
+        }
+        // Q = Q0 (1 + e cos theta): K_1 = K_-1 = e Q0 dK/dQ / 2 to first order
+        let e = 1e-3;
+        let q: Vec<f64> = (0..64)
+            .map(|i| 70e3 * (1.0 + e * (2.0 * std::f64::consts::PI * i as f64 / 64.0).cos()))
+            .collect();
+        let kc = wear_kernel_coefficients(&law, k, &q, 2);
+        let h = 70.0;
+        let dk = (law.linear_response(k, 70e3 + h) - law.linear_response(k, 70e3 - h)) / (2.0 * h);
+        let expect = 0.5 * e * 70e3 * dk;
+        for j in [1, 3] {
+            assert!(
+                (kc[j].re / expect - 1.0).abs() < MODULATION_TOL,
+                "{} vs {expect}",
+                kc[j]
+            );
+            assert!(kc[j].im.abs() < MEAN_ROUNDING * expect.abs());
+        }
+    }
 
     #[test]
     fn sign_follows_the_phase_lag() {

@@ -325,6 +325,37 @@ impl WearLaw {
         (self.depth(q0 + h) - self.depth(q0 - h)) / (2.0 * h)
     }
 
+    /// `dw/dQ` at the load `q` (N, > 0), m/N: the central difference of
+    /// [`Self::depth`] with the relative step of [`Self::depth_slope`] (at
+    /// `q = Q0` the same value).
+    pub fn depth_slope_at(&self, q: f64) -> f64 {
+        let h = SLOPE_STEP * q;
+        (self.depth(q + h) - self.depth(q - h)) / (2.0 * h)
+    }
+
+    /// The linearised wear law at the load `q` (N, > 0) and the wavenumber
+    /// `k` (rad/m), m/N: the wear harmonic per force harmonic of a contact
+    /// whose load is `q`,
+    ///
+    /// `K(k, q) = w'(q) H(k a(q)) - 2 w(q) J_2(k a(q)) / (3 q)`,
+    ///
+    /// `H(x) = 2 J_1(x) / x` the transform of the patch shape, `a(q)` the
+    /// patch length at `q`; the second term is the patch length moving with
+    /// the force (`a' = a / (3 q)`, `d H(k a) / da = k H'(k a)`,
+    /// `x H'(x) = -2 J_2(x)`). At `Q0` it is `c_F H_w(k)`
+    /// ([`Self::depth_slope`] times [`Self::wear_filter`], to rounding). On
+    /// a discretely supported track `q` is the parametric force at a point
+    /// of the bay (docs/model.md §13, the growth rate with sidebands).
+    pub fn linear_response(&self, k: f64, q: f64) -> f64 {
+        if !(q > 0.0) {
+            return 0.0;
+        }
+        let (a, _) = self.patch.semi_axes(q);
+        let x = k * a;
+        self.depth_slope_at(q) * semi_ellipse_transform(x)
+            - 2.0 * self.depth(q) * bessel_j(2, x) / (3.0 * q)
+    }
+
     /// The wear filter of the patch `H_w(k)`, `k` the wavenumber (rad/m),
     /// defined by `dw(k) = c_F H_w(k) dQ(k)` for a small harmonic force.
     /// A point of the rail receives the frictional energy of every patch
@@ -572,6 +603,41 @@ mod tests {
             mk(1e-13, 0.3, f64::NAN).unwrap_err().parameter(),
             names::CREEPAGE
         );
+    }
+
+    /// `linear_response` at `Q0` against `c_F H_w`: the two are the same
+    /// formula in another order (rounding, 1e-15 relative, times the
+    /// cancellation near a zero of `H_w`).
+    const RESPONSE_TOL: f64 = 1e-12;
+
+    #[test]
+    fn linear_response_at_q0_is_the_slope_times_the_filter() {
+        for slip in [SlipLaw::FullSlip, vj()] {
+            let l = law(slip, 0.002);
+            for lambda in [0.02, 0.035, 0.08, 0.3] {
+                let k = 2.0 * PI / lambda;
+                let a = l.linear_response(k, 70e3);
+                let b = l.depth_slope() * l.wear_filter(k);
+                assert!(
+                    (a - b).abs() <= RESPONSE_TOL * l.depth_slope(),
+                    "{lambda}: {a} vs {b}"
+                );
+            }
+            // at a larger load the patch is longer: in full slip the
+            // response is c_F(q) J_0(k a(q)) with c_F ~ q^(-1/3)
+            let q = 1.3 * 70e3;
+            let k = 2.0 * PI / 0.035;
+            if slip == SlipLaw::FullSlip {
+                let (a, _) = l.patch().semi_axes(q);
+                let expect = l.depth_slope() * (q / 70e3).powf(-1.0 / 3.0) * bessel_j(0, k * a);
+                assert!(
+                    (l.linear_response(k, q) / expect - 1.0).abs() < SLOPE_TOL,
+                    "{} vs {expect}",
+                    l.linear_response(k, q)
+                );
+            }
+        }
+        assert_eq!(law(SlipLaw::FullSlip, 0.0).linear_response(100.0, 70e3), 0.0);
     }
 
     #[test]

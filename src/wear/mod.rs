@@ -8,7 +8,8 @@
 //! - [`growth`]: the linear growth rate per passage
 //!   `G(k, V) = - c_F Re{H_w H_c / (alpha_w + alpha_r + 1/k_H)}` over a map
 //!   of velocities and wavelengths, on the continuous and the discrete
-//!   track, and for a traffic mix.
+//!   track (bay-averaged, or with the sidebands of §11.5 and the wear law
+//!   along the bay), and for a traffic mix.
 //!
 //! The physics knows nothing of keys or files: the `[wear]` section of the
 //! configuration builds these models.
@@ -18,8 +19,8 @@ pub mod law;
 pub mod section;
 
 pub use growth::{
-    growth_rate, no_contact_filter, ContactFilter, DiscreteTransfer, GrowthMap, GrowthModel,
-    GrowthPoint, TrafficGroup,
+    growth_rate, no_contact_filter, sideband_growth_rate, wear_kernel_coefficients, ContactFilter,
+    DiscreteTransfer, GrowthMap, GrowthModel, GrowthPoint, TrafficGroup,
 };
 pub use law::{HertzPatch, SlipLaw, WearLaw, WearParams};
 pub use section::{
