@@ -401,3 +401,17 @@ fn quick_wear_loop_cases_pass() {
 fn all_wear_loop_cases_pass() {
     wear_loop_cases(false);
 }
+
+/// The registry's cases of the growth rate with sidebands (labelled
+/// `growth-sidebands`: its limits, the loop against it on slab-discrete),
+/// quick ones; all behind `--ignored`.
+#[test]
+fn quick_sideband_growth_cases_pass() {
+    common::registry_cases_pass("growth-sidebands", true);
+}
+
+#[test]
+#[ignore]
+fn all_sideband_growth_cases_pass() {
+    common::registry_cases_pass("growth-sidebands", false);
+}

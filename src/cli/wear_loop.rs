@@ -231,7 +231,11 @@ pub fn wear_loop_command(
     let mut s = RunSettings::from_config(&cfg);
     s.velocity = v;
     let solver = Solver::new(&system, s.resolve_for(&system, &section)?)?;
-    let model = super::growth::with_filter(GrowthModel::new(&system, law), filter);
+    let model = super::growth::with_filter(
+        GrowthModel::new(&system, law)
+            .with_discrete_transfer(super::growth::discrete_transfer(&cfg)),
+        filter,
+    );
     let amplitude = |sec: &RailSection| match harmonic_index {
         Some(m) => sec.harmonic(m).norm(),
         None => rms(sec.heights()),

@@ -216,6 +216,11 @@ pub const EVALUATORS: &[Evaluator] = &[
     ),
     ev("wear_loop_bands_slab", wear::wear_loop_bands_slab),
     ev("wear_loop_bands_discrete", wear::wear_loop_bands_discrete),
+    ev(
+        "wear_loop_bands_discrete_sidebands",
+        wear::wear_loop_bands_discrete_sidebands,
+    ),
+    ev("wear_sidebands_limits", wear::wear_sidebands_limits),
     ev("spectrum_fd_td_bands", excitation::spectrum_fd_td_bands),
     ev(
         "spectrum_fd_td_bands_discrete",

@@ -105,10 +105,10 @@ impl DiscreteTransfer {
 
 /// Bay samples per harmonic of the parametric force for the Fourier
 /// coefficients of the wear law along the bay (the law is a smooth function
-/// of the band-limited force: its coefficients converge geometrically; the
-/// same density as the compliance coefficients of
-/// [`crate::frequency::sidebands::balance_compliance`]).
-pub const WEAR_BAY_SAMPLES_PER_HARMONIC: usize = 16;
+/// of the band-limited force, its coefficients converge geometrically: on
+/// slab-discrete at 20..100 m/s 2 samples per harmonic already agree with
+/// 16 to 1e-12 of `K_0`, the rounding of the sums).
+pub const WEAR_BAY_SAMPLES_PER_HARMONIC: usize = 4;
 
 /// The growth rate per passage with sidebands (docs/model.md §13):
 /// `G = -H_c Re{ sum_{p=-P..P} K_{-p} D_p / r^ }`, with `h_c` the contact
@@ -154,7 +154,10 @@ pub fn wear_kernel_coefficients(law: &WearLaw, k: f64, q_p: &[f64], p: usize) ->
             g.iter()
                 .enumerate()
                 .map(|(i, &x)| {
-                    Complex64::from_polar(x, -(j as f64) * 2.0 * std::f64::consts::PI * i as f64 / n)
+                    Complex64::from_polar(
+                        x,
+                        -(j as f64) * 2.0 * std::f64::consts::PI * i as f64 / n,
+                    )
                 })
                 .sum::<Complex64>()
                 / n
@@ -278,6 +281,11 @@ impl<'s> GrowthModel<'s> {
     pub fn with_contact_filter(mut self, filter: Box<ContactFilter>) -> Self {
         self.filter = filter;
         self
+    }
+
+    /// The system.
+    pub fn system(&self) -> &'s System {
+        self.system
     }
 
     /// The wear law.
@@ -438,6 +446,34 @@ impl<'s> GrowthModel<'s> {
         m: usize,
     ) -> Result<Vec<(f64, Complex64)>, Error> {
         let tp = 2.0 * std::f64::consts::PI;
+        let (responses, q_p) = self.sideband_responses(pt, v, wavelengths, p, m)?;
+        Ok(wavelengths
+            .iter()
+            .zip(&responses)
+            .map(|(&l, s)| {
+                let k = tp / l;
+                let kernel = wear_kernel_coefficients(&self.law, k, &q_p, p);
+                (sideband_growth_rate((self.filter)(k), &kernel, s), s.at(0))
+            })
+            .collect())
+    }
+
+    /// The sideband responses `D_p / r^` of every wavelength (m) at `v`
+    /// (m/s) with `p` sidebands and `m` rail harmonics (as
+    /// [`Self::sideband_rows`]), and the parametric force along the bay (N,
+    /// at the phases `2 pi i / n` of [`parametric_force_samples`]).
+    ///
+    /// # Errors
+    /// As [`Self::sideband_rows`].
+    pub fn sideband_responses(
+        &self,
+        pt: &dyn crate::track::PeriodicTrack,
+        v: f64,
+        wavelengths: &[f64],
+        p: usize,
+        m: usize,
+    ) -> Result<(Vec<Sidebands>, Vec<f64>), Error> {
+        let tp = 2.0 * std::f64::consts::PI;
         let (c, d) = balance_compliance(self.system, pt, v, p, m)?;
         let q0 = self.system.contact().static_load();
         let ns = WEAR_BAY_SAMPLES_PER_HARMONIC * (2 * (d.len() / 2).max(2 * p) + 1);
@@ -455,21 +491,20 @@ impl<'s> GrowthModel<'s> {
             })
             .collect();
         let h = pt.receptance_harmonics_grid(&omegas, v, 2 * p)?;
-        (0..nl)
+        let responses = (0..nl)
             .map(|j| {
-                let l = wavelengths[j];
-                let k = tp / l;
-                let hs: Vec<Vec<Complex64>> = (0..2 * p + 1)
-                    .map(|n| h[n * nl + j].clone())
-                    .collect();
-                let s = sideband_response_with_harmonics(self.system, k * v, omega_l, &c, &hs)?;
-                let kernel = wear_kernel_coefficients(&self.law, k, &q_p, p);
-                Ok((
-                    sideband_growth_rate((self.filter)(k), &kernel, &s),
-                    s.at(0),
-                ))
+                let k = tp / wavelengths[j];
+                let hs: Vec<Vec<Complex64>> =
+                    (0..2 * p + 1).map(|n| h[n * nl + j].clone()).collect();
+                sideband_response_with_harmonics(self.system, k * v, omega_l, &c, &hs)
             })
-            .collect()
+            .collect::<Result<_, Error>>()?;
+        Ok((responses, q_p))
+    }
+
+    /// The contact filter `H_c(k)` at the wavenumber `k` (rad/m).
+    pub fn contact_filter(&self, k: f64) -> f64 {
+        (self.filter)(k)
     }
 
     /// The map over `velocities` (m/s) x `wavelengths` (m), parallel over

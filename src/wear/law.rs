@@ -637,7 +637,10 @@ mod tests {
                 );
             }
         }
-        assert_eq!(law(SlipLaw::FullSlip, 0.0).linear_response(100.0, 70e3), 0.0);
+        assert_eq!(
+            law(SlipLaw::FullSlip, 0.0).linear_response(100.0, 70e3),
+            0.0
+        );
     }
 
     #[test]

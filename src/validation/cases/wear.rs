@@ -11,7 +11,7 @@ use crate::config::Config;
 use crate::error::{Error, NumericalError};
 use crate::system::System;
 use crate::time_domain::{RunSettings, Solver};
-use crate::wear::{apply_wear, GrowthModel};
+use crate::wear::{apply_wear, DiscreteTransfer, GrowthModel};
 
 /// The configuration of the slab-track cases: the one under test if its
 /// track is continuous, else the defaults with its `[wear]` section.
@@ -378,7 +378,15 @@ pub(super) fn wear_pinned_pinned_wavelength(
 /// linear prediction of the same fit ([`crate::wear::band_growth_linear`]).
 /// Measured: `|fit - linear| / G_max` at the fastest-growing band, `G_max`
 /// its linear rate (the largest of the bands).
-fn loop_band_growth(cfg: &mut Config, spec: &CaseSpec, what: &str) -> Result<Measured, Error> {
+///
+/// With `transfer` [`DiscreteTransfer::Sidebands`] the linear rate is the
+/// one with sidebands; the detail then gives the bay-averaged rate's gap too.
+fn loop_band_growth(
+    cfg: &mut Config,
+    spec: &CaseSpec,
+    what: &str,
+    transfer: DiscreteTransfer,
+) -> Result<Measured, Error> {
     use crate::config::ExcitationKind;
     use crate::wear::{band_growth_linear, log_growth_fit, wear_pass, RailSection};
     let v = arg(spec, "velocity")?;
@@ -416,20 +424,31 @@ fn loop_band_growth(cfg: &mut Config, spec: &CaseSpec, what: &str) -> Result<Mea
         xs.push(per * i as f64);
         ms.push(section.band_mean_squares(&centres));
     }
-    let model = GrowthModel::new(&system, law);
+    let model = GrowthModel::new(&system, law).with_discrete_transfer(transfer);
     let mut bins = Vec::new();
     for &fc in &centres {
         bins.extend(initial.band_harmonics(fc));
     }
     let ls: Vec<f64> = bins.iter().map(|&m| length / m as f64).collect();
     let rates = model.velocity_row(v, &ls)?;
-    let rate = |m: usize| {
-        bins.iter()
-            .position(|&b| b == m)
-            .map(|i| rates[i].growth_rate_per_passage)
-            .unwrap_or(f64::NAN)
+    let rate_with = |bay_averaged: bool| {
+        let rates = &rates;
+        let bins = &bins;
+        move |m: usize| {
+            bins.iter()
+                .position(|&b| b == m)
+                .map(|i| {
+                    if bay_averaged {
+                        rates[i].growth_rate_bay_averaged
+                    } else {
+                        rates[i].growth_rate_per_passage
+                    }
+                })
+                .unwrap_or(f64::NAN)
+        }
     };
-    let linear = band_growth_linear(&initial, &centres, &rate, &xs);
+    let linear = band_growth_linear(&initial, &centres, &rate_with(false), &xs);
+    let linear_ba = band_growth_linear(&initial, &centres, &rate_with(true), &xs);
     // the bands of the realisation (the others hold only what the wear of
     // these puts into them)
     let (lo, hi) = (1.0 / e_max(cfg), 1.0 / shortest);
@@ -453,13 +472,134 @@ fn loop_band_growth(cfg: &mut Config, spec: &CaseSpec, what: &str) -> Result<Mea
     };
     let amps: Vec<f64> = ms.iter().map(|m| m[b].sqrt()).collect();
     let fit = log_growth_fit(&xs, &amps).unwrap_or(f64::NAN);
+    let also = match (transfer, linear_ba[b]) {
+        (DiscreteTransfer::Sidebands { .. }, Some(g_ba)) => {
+            let coupled = coupled_band_growth(&model, &initial, &centres, v, per, steps)?;
+            let g_c = coupled[b];
+            format!(
+                " (with sidebands); bay-averaged without sidebands {g_ba:.4e}, a gap of {:.2} %; the linear model of the whole section (every line, its sidebands onto the others, the same {steps} steps of {per} passages) {}",
+                100.0 * (fit - g_ba).abs() / g_ba,
+                if g_c.is_finite() {
+                    format!("{g_c:.4e}, a gap of {:.2} %", 100.0 * (fit - g_c).abs() / g_max)
+                } else {
+                    "not finite".into()
+                }
+            )
+        }
+        _ => String::new(),
+    };
     m_detail(
         (fit - g_max).abs() / g_max,
         format!(
-            "{what} at {v} m/s, {passes} passages in {steps} steps on a 0.65 m section ({n} samples): fastest-growing band {:.1} mm, loop {fit:.4e}, linear {g_max:.4e} per passage",
+            "{what} at {v} m/s, {passes} passages in {steps} steps on a 0.65 m section ({n} samples): fastest-growing band {:.1} mm, loop {fit:.4e}, linear {g_max:.4e} per passage{also}",
             1e3 / centres[b]
         ),
     )
+}
+
+/// The linear model of a whole one-bay (or whole-bays) periodic section on
+/// the discrete track, stepped as the loop steps: every harmonic `m` of the
+/// section (wavenumber `k_m`) drives the force harmonics `D_p(k_m)` at
+/// `k_m + 2 pi p / L`, each a harmonic of the section again, and the wear law
+/// along the bay (`K_j`, [`crate::wear::wear_kernel_coefficients`]) puts
+/// their wear on every harmonic `n`:
+/// `w_n = sum_{m, p} H_c(k_m) [D_p r_m K_{n-m-p}(k_n) + conj(D_p r_m) K_{n+m+p}(k_n)]`
+/// (the second term the family of `-k_m`); the profile is stepped
+/// `r <- r - N w` `steps` times with `N = per` passages and the band
+/// amplitudes fitted as the loop's. The diagonal of this model is the rate
+/// with sidebands; the rest couples the lines of the section.
+fn coupled_band_growth(
+    model: &GrowthModel,
+    initial: &crate::wear::RailSection,
+    centres: &[f64],
+    v: f64,
+    per: f64,
+    steps: usize,
+) -> Result<Vec<f64>, Error> {
+    use crate::wear::{log_growth_fit, wear_kernel_coefficients};
+    let system_pt = model.system().track().periodic();
+    let Some(pt) = system_pt else {
+        return Err(NumericalError::CheckFailed {
+            what: "coupled section model",
+            detail: "not a discrete track".into(),
+        }
+        .into());
+    };
+    let length = initial.length_m();
+    let bays = (length / pt.spacing_m()).round() as i64;
+    // the lines down to half the shortest wavelength of the realisation
+    // (the wear of these reaches no further than P bay harmonics)
+    let shortest = crate::excitation::Excitation::shortest_wavelength(initial);
+    let nh = ((2.0 * length / shortest).floor() as usize).min(initial.heights().len() / 2);
+    let (m_h, _) = crate::time_domain::settings::resolve_harmonics(
+        pt,
+        v,
+        None,
+        crate::green::periodic::DEFAULT_TRACK_HARMONICS_ACCURACY,
+    )?;
+    let ls: Vec<f64> = (1..=nh).map(|m| length / m as f64).collect();
+    let (resp, q_p) = model.sideband_responses(pt, v, &ls, m_h, m_h)?;
+    let jmax = 4 * m_h + 2;
+    let kern: Vec<Vec<Complex64>> = (1..=nh)
+        .map(|n| wear_kernel_coefficients(model.law(), TWO_PI * n as f64 / length, &q_p, jmax))
+        .collect();
+    let kj = |n: usize, j: i64| -> Complex64 {
+        if j.abs() > jmax as i64 {
+            Complex64::new(0.0, 0.0)
+        } else {
+            kern[n - 1][(j + jmax as i64) as usize]
+        }
+    };
+    let mut r: Vec<Complex64> = (1..=nh).map(|m| initial.harmonic(m)).collect();
+    let band_ms = |r: &[Complex64]| -> Vec<f64> {
+        centres
+            .iter()
+            .map(|&fc| {
+                initial
+                    .band_harmonics(fc)
+                    .iter()
+                    .map(|&m| 0.5 * r[m - 1].norm_sqr())
+                    .sum()
+            })
+            .collect()
+    };
+    let mut ms = vec![band_ms(&r)];
+    let pi = m_h as i64;
+    for _ in 0..steps {
+        let mut w = vec![Complex64::new(0.0, 0.0); nh];
+        for (mi, s) in resp.iter().enumerate() {
+            let m = mi as i64 + 1;
+            let hc = model.contact_filter(TWO_PI * m as f64 / length);
+            for p in -pi..=pi {
+                // sideband p of line m is the line m + p bays' harmonics on
+                let f = hc * s.at(p) * r[mi];
+                let shift = m + p * bays;
+                for (ni, wn) in w.iter_mut().enumerate() {
+                    let n = ni as i64 + 1;
+                    // the fold j counts bay harmonics: n - shift must be a multiple of `bays`
+                    let d1 = n - shift;
+                    if d1 % bays == 0 {
+                        *wn += f * kj(ni + 1, d1 / bays);
+                    }
+                    let d2 = n + shift;
+                    if d2 % bays == 0 {
+                        *wn += f.conj() * kj(ni + 1, d2 / bays);
+                    }
+                }
+            }
+        }
+        for (x, wn) in r.iter_mut().zip(&w) {
+            *x -= per * wn;
+        }
+        ms.push(band_ms(&r));
+    }
+    let xs: Vec<f64> = (0..=steps).map(|i| per * i as f64).collect();
+    Ok((0..centres.len())
+        .map(|b| {
+            let amps: Vec<f64> = ms.iter().map(|m| m[b].sqrt()).collect();
+            log_growth_fit(&xs, &amps).unwrap_or(f64::NAN)
+        })
+        .collect())
 }
 
 /// The longest wavelength of the realisation, m.
@@ -470,11 +610,112 @@ fn e_max(cfg: &Config) -> f64 {
 /// [`loop_band_growth`] on the slab track.
 pub(super) fn wear_loop_bands_slab(ctx: &Context, spec: &CaseSpec) -> Result<Measured, Error> {
     let mut cfg = continuous_config(ctx);
-    loop_band_growth(&mut cfg, spec, "slab")
+    loop_band_growth(&mut cfg, spec, "slab", DiscreteTransfer::BayAveraged)
 }
 
-/// [`loop_band_growth`] on the `slab-discrete` preset.
+/// [`loop_band_growth`] on the `slab-discrete` preset against the
+/// bay-averaged rate (no sidebands).
 pub(super) fn wear_loop_bands_discrete(ctx: &Context, spec: &CaseSpec) -> Result<Measured, Error> {
     let mut cfg = discrete_config(ctx, "slab-discrete")?;
-    loop_band_growth(&mut cfg, spec, "slab-discrete")
+    loop_band_growth(
+        &mut cfg,
+        spec,
+        "slab-discrete",
+        DiscreteTransfer::BayAveraged,
+    )
+}
+
+/// [`loop_band_growth`] on the `slab-discrete` preset against the rate
+/// with sidebands (the default of `wheelrail growth`).
+pub(super) fn wear_loop_bands_discrete_sidebands(
+    ctx: &Context,
+    spec: &CaseSpec,
+) -> Result<Measured, Error> {
+    let mut cfg = discrete_config(ctx, "slab-discrete")?;
+    loop_band_growth(
+        &mut cfg,
+        spec,
+        "slab-discrete",
+        DiscreteTransfer::sidebands(),
+    )
+}
+
+/// Share of the critical speed the limit case runs at when its velocity is
+/// above it (a finer bay of the same track has a lower critical speed).
+const SPEED_SHARE_OF_CRITICAL: f64 = 0.6;
+
+/// The limits of the rate with sidebands: on the continuous (slab) track it
+/// is the rate itself, bit for bit (if not, the case errs); on the
+/// `slab-discrete` track with the support spacing `L` divided by 1, 2, 4
+/// (every per-support value scaled with `L`: the same track per unit
+/// length) the largest `|G_sb - G_ba|` over 20..200 mm at the case's
+/// velocity, relative to the largest `|G_ba|`, falls towards 0 (the
+/// support modulation vanishes with `L`). Measured: that gap at `L / 4`; the
+/// detail gives all three (they must fall, else the case errs).
+pub(super) fn wear_sidebands_limits(ctx: &Context, spec: &CaseSpec) -> Result<Measured, Error> {
+    let v = arg(spec, "velocity")?;
+    let ls = wavelengths(0.02, 0.2, 0.005);
+    // the continuous track: bit-identical
+    let cfg = continuous_config(ctx);
+    let system = System::from_config(&cfg)?;
+    let law = cfg.wear.law(&cfg.contact)?;
+    let plain = GrowthModel::new(&system, law).velocity_row(v, &ls)?;
+    let with = GrowthModel::new(&system, law)
+        .with_discrete_transfer(DiscreteTransfer::sidebands())
+        .velocity_row(v, &ls)?;
+    if plain != with {
+        return Err(NumericalError::CheckFailed {
+            what: "growth rate with sidebands",
+            detail: "on the continuous track it differs from the rate without".into(),
+        }
+        .into());
+    }
+    let base = discrete_config(ctx, "slab-discrete")?;
+    let mut gaps = Vec::new();
+    let mut speeds = Vec::new();
+    for div in [1.0, 2.0, 4.0] {
+        let mut cfg = base.clone();
+        let t = &mut cfg.track;
+        t.support_spacing_m /= div;
+        t.support_pad_stiffness_n_per_m /= div;
+        t.support_pad_damping_n_s_per_m /= div;
+        t.support_mass_kg = t.support_mass_kg.map(|m| m / div);
+        t.support_foundation_stiffness_n_per_m =
+            t.support_foundation_stiffness_n_per_m.map(|k| k / div);
+        t.support_foundation_damping_n_s_per_m =
+            t.support_foundation_damping_n_s_per_m.map(|c| c / div);
+        let system = System::from_config(&cfg)?;
+        let law = cfg.wear.law(&cfg.contact)?;
+        // below the critical speed of the finer tracks
+        let v = v.min(SPEED_SHARE_OF_CRITICAL * system.track().critical_speed());
+        speeds.push(v);
+        let row = GrowthModel::new(&system, law)
+            .with_discrete_transfer(DiscreteTransfer::sidebands())
+            .velocity_row(v, &ls)?;
+        let scale = row
+            .iter()
+            .map(|p| p.growth_rate_bay_averaged.abs())
+            .fold(0.0, f64::max);
+        let gap = row
+            .iter()
+            .map(|p| (p.growth_rate_per_passage - p.growth_rate_bay_averaged).abs())
+            .fold(0.0, f64::max);
+        gaps.push((cfg.track.support_spacing_m, gap / scale));
+    }
+    let detail = format!(
+        "20..200 mm; continuous track bit-identical at {v} m/s; slab-discrete max |G_sb - G_ba| / max |G_ba| = {}",
+        gaps.iter()
+            .zip(&speeds)
+            .map(|((l, g), v)| format!("{g:.3e} at L = {l:.4} m ({v:.1} m/s)"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    if !gaps.windows(2).all(|w| w[1].1 < w[0].1) {
+        return Err(NumericalError::CheckFailed {
+            what: "growth rate with sidebands",
+            detail: format!("the gap to the bay-averaged rate does not fall with L: {detail}"),
+        }
+        .into());
+    }
+    m_detail(gaps[gaps.len() - 1].1, detail)
 }
