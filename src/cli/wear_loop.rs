@@ -234,7 +234,11 @@ pub fn wear_loop_command(
     // sample: the loop needs the smooth-rail march of the same plan
     s.parametric_state = ParametricState::SmoothMarch;
     let solver = Solver::new(&system, s.resolve_for(&system, &section)?)?;
-    let model = super::growth::with_filter(GrowthModel::new(&system, law), filter);
+    let model = super::growth::with_filter(
+        GrowthModel::new(&system, law)
+            .with_discrete_transfer(super::growth::discrete_transfer(&cfg)),
+        filter,
+    );
     let amplitude = |sec: &RailSection| match harmonic_index {
         Some(m) => sec.harmonic(m).norm(),
         None => rms(sec.heights()),
