@@ -19,7 +19,9 @@
 //! `(2 n + 1) pi / L`, `|n| <= M + 2`, at `k = 0`, at `w = 0`
 //! (`k = -Omega / V`) and, at `V = 0`, at the real parts of the Floquet
 //! wavenumbers in every zone; the tails are mapped to finite intervals
-//! (the Timoshenko integrand decays only like `k^-2`). Adaptive
+//! (the Timoshenko integrand decays only like `k^-2`: its leading term,
+//! `Tail`, is integrated over the tails in closed form and only the
+//! remainder by quadrature). Adaptive
 //! Gauss-Kronrod 7/15, all harmonics from the same evaluations, to the
 //! relative tolerance [`HarmonicsOptions::rel_tol`] of `max_p |alpha_p|`.
 //!
@@ -503,6 +505,9 @@ fn harmonics_from(
     };
     // at V = 0 the frequency, so everything but the lattice sum, is fixed
     let fixed = (v == 0.0).then(|| AtFrequency::new(track, clamp(omega)));
+    // the rail's own decay (k^-2 Timoshenko, k^-4 Euler-Bernoulli),
+    // integrated over the tails in closed form
+    let tail = Tail::new(track, omega, v, kmax);
     let integrand = |k: f64, out: &mut [Complex64]| {
         let own;
         let at = match &fixed {
@@ -528,6 +533,10 @@ fn harmonics_from(
                 common * flex.at(k - (i as f64 - m as f64) * g)
             };
         }
+        // only the mapped tails reach beyond the outermost zone edges
+        if k.abs() > kmax {
+            out[m] -= inv2pi * tail.leading(k);
+        }
     };
     let (r, part) = integrate_pieces(
         integrand,
@@ -538,14 +547,97 @@ fn harmonics_from(
         0.0,
         opts.max_evaluations,
     )?;
+    let mut values = r.value;
+    values[m] += inv2pi * tail.integral();
     Ok((
         Harmonics {
-            values: r.value,
+            values,
             error_estimate: r.error,
             evaluations: r.evaluations,
         },
         part,
     ))
+}
+
+/// The leading large-`|k|` behaviour of the rail flexibility along the
+/// load's frequency `w = Omega + k V` (m^2/N), with `d = 1 + i tau w`
+/// and `w / k -> V`: `H_inf(k) = 1 / (k^n (a + b k))`,
+/// - Euler-Bernoulli: `H0 -> 1 / (EI d k^4)`, `n = 4`,
+///   `a = EI (1 + i tau Omega)`, `b = i EI tau V` (N m^2, N m^3);
+/// - Timoshenko: `H0 -> 1 / (k^2 (kappa G A d - m V^2))` (the rotary
+///   inertia's `rho I V^2` cancels between numerator and denominator),
+///   `n = 2`, `a = kappa G A (1 + i tau Omega) - m V^2`,
+///   `b = i kappa G A tau V` (N, N m).
+///
+/// The `p = 0` integrand decays like `H0 ~ H_inf` (its Floquet part and
+/// the other harmonics faster, like `H0^2`): `H_inf` is subtracted from it
+/// in the two tails `|k| > K` and its integral there added in closed form,
+/// so the mapped tails hold only the faster-decaying remainder (for the
+/// Timoshenko rail they would otherwise have to resolve a `k^-2` decay
+/// reaching out to `k ~ 1 / (tau V)`).
+struct Tail {
+    /// `n`: 2 or 4.
+    n: i32,
+    /// `a`, N m^(n-2).
+    a: Complex64,
+    /// `b`, N m^(n-1).
+    b: Complex64,
+    /// `K`, 1/m: the tails start at `|k| = K`.
+    kmax: f64,
+}
+
+impl Tail {
+    /// The tail term of the track's rail at `Omega` (rad/s), `V` (m/s)
+    /// beyond `K = kmax` (1/m).
+    fn new(track: &DiscreteTrack, omega: f64, v: f64, kmax: f64) -> Self {
+        let rail = &track.p.rail;
+        let tau = rail.damping_time_s;
+        let (n, c, shift) = match rail.shear {
+            None => (4, rail.bending_stiffness_n_m2, 0.0),
+            // below the critical speed m V^2 << kappa G A (V far below
+            // the shear wave speed): Re a > 0, so Im(a / b) < 0 in
+            // `integral`
+            Some(sh) => (2, sh.shear_stiffness_n, rail.mass_kg_per_m * v * v),
+        };
+        Tail {
+            n,
+            a: Complex64::new(c - shift, c * tau * omega),
+            b: Complex64::new(0.0, c * tau * v),
+            kmax,
+        }
+    }
+
+    /// `H_inf(k)`, m^2/N.
+    #[inline]
+    fn leading(&self, k: f64) -> Complex64 {
+        cdiv(ONE, k.powi(self.n) * (self.a + self.b * k))
+    }
+
+    /// `int_{|k| > K} H_inf dk`, m/N, by the recurrence
+    /// `I_n = (J_n - b I_(n-1)) / a`, `J_n = int_{|k| > K} k^-n dk`
+    /// (`2 / ((n - 1) K^(n-1))` for even `n`, 0 for odd), from
+    /// `I_1 = int 1 / (k (a + b k)) dk = (ln(1 + a / (b K)) - ln(1 - a / (b K))) / a`
+    /// (0 for `b = 0`; `Im(a / b) < 0`: along each tail the logarithm's
+    /// argument `1 + a / (b k)` keeps the sign of its imaginary part, so
+    /// the principal branch is continuous and vanishes at infinity).
+    fn integral(&self) -> Complex64 {
+        let kk = self.kmax;
+        let mut i = if self.b.im == 0.0 {
+            Complex64::new(0.0, 0.0)
+        } else {
+            let r = self.a / (self.b * kk);
+            ((ONE + r).ln() - (ONE - r).ln()) / self.a
+        };
+        for n in 2..=self.n {
+            let j = if n % 2 == 0 {
+                2.0 / ((n - 1) as f64 * kk.powi(n - 1))
+            } else {
+                0.0
+            };
+            i = (j - self.b * i) / self.a;
+        }
+        i
+    }
 }
 
 /// The break points of the wavenumber integral (1/m, sorted): the
@@ -790,6 +882,63 @@ mod tests {
             receptance_harmonics_grid(&t, &[], 40.0, m, &opts).unwrap(),
             Vec::<Vec<Complex64>>::new()
         );
+    }
+
+    /// The closed-form tail integral of [`Tail`] against adaptive
+    /// quadrature of its integrand (`rel_tol` 1e-12 of the quadrature, a
+    /// margin for its rounding over the mapped tails).
+    const TAIL_CLOSED_VS_QUADRATURE: f64 = 1e-10;
+
+    /// `H_inf` against the rail flexibility at `|k| = 1000 K`: the next
+    /// terms are `O(w / (V k))` and `O(1 / (k^2 L_shear^2))` relative, there
+    /// below 1e-6.
+    const TAIL_ASYMPTOTE: f64 = 1e-5;
+
+    #[test]
+    fn tail_integral_matches_quadrature() {
+        let mut rails = vec![];
+        for (name, t) in presets().into_iter().take(2) {
+            rails.push((name, t.p));
+            // no rail damping (b = 0)
+            let mut p = t.p;
+            p.rail.damping_time_s = 0.0;
+            rails.push((name, p));
+        }
+        for (name, p) in rails {
+            let track = DiscreteTrack::new(&p).unwrap();
+            let kk = 21.0 * PI / p.spacing_m;
+            for (omega, v) in [
+                (2.0 * PI * 800.0, 30.0),
+                (-2.0 * PI * 3000.0, 100.0),
+                (2.0 * PI * 20.0, 300.0),
+                (2.0 * PI * 1500.0, 0.0),
+                (0.0, 1e-3),
+            ] {
+                let tail = Tail::new(&track, omega, v, kk);
+                let f = |k: f64| {
+                    if k.abs() > kk {
+                        tail.leading(k)
+                    } else {
+                        Complex64::new(0.0, 0.0)
+                    }
+                };
+                let q = crate::math::quad::integrate(f, &[-kk, kk], true, 1e-12, 0.0, 1_000_000)
+                    .unwrap();
+                let c = tail.integral();
+                let tau = p.rail.damping_time_s;
+                assert!(
+                    (c - q.value).norm() <= TAIL_CLOSED_VS_QUADRATURE * c.norm(),
+                    "{name} tau = {tau} Omega = {omega} V = {v}: {c} vs {}",
+                    q.value
+                );
+                // and it is the rail's flexibility far out
+                for k in [1e3 * kk, -1e3 * kk] {
+                    let h0 = Flexibility::new(&p.rail, omega + k * v).at(k);
+                    let e = (tail.leading(k) - h0).norm() / h0.norm();
+                    assert!(e <= TAIL_ASYMPTOTE, "{name} tau = {tau} k = {k}: {e:e}");
+                }
+            }
+        }
     }
 
     /// The series and the closed form of `D(u, v)` agree where both are

@@ -2,7 +2,9 @@
 //! functions sharing their evaluations (the moving-load harmonics), with
 //! breakpoints and mapped infinite tails; the vector form of
 //! [`crate::math::quad::integrate`]. The error of a piece is the largest
-//! component error `|K15 - G7|`; the total must fall below
+//! component error `|K15 - G7|` (on the open end of a tail, the one
+//! reaching to infinity, at least its absolute content); the total must
+//! fall below
 //! `max(abs_tol, rel_tol max_p |I_p|)`. The integration starts from a
 //! [`Partition`] (the break points' one, or the converged partition of a
 //! neighbouring integrand: a warm start) and returns the converged one.
@@ -115,6 +117,12 @@ fn rule<F: FnMut(f64, &mut [Complex64])>(
     let h = 0.5 * (b - a);
     let mut k = vec![Complex64::new(0.0, 0.0); n];
     g.fill(Complex64::new(0.0, 0.0));
+    // the open end of a tail holds all of it beyond `a`: there
+    // |K15 - G7| can miss a structure that repeats out to infinity (the
+    // Floquet zones), so its error is at least its absolute content
+    // `int |f|` (by the Kronrod rule), largest over the components
+    let open_end = kind != Kind::Plain && b == 1.0;
+    let mut content = if open_end { vec![0.0; n] } else { Vec::new() };
     let last = table.xgk.len() - 1;
     for i in 0..=last {
         let pts: &[f64] = if i == last {
@@ -128,6 +136,9 @@ fn rule<F: FnMut(f64, &mut [Complex64])>(
             let wk = table.wgk[i] * jac;
             for p in 0..n {
                 k[p] += wk * buf[p];
+            }
+            for (p, c) in content.iter_mut().enumerate() {
+                *c += wk * buf[p].norm();
             }
             if i % 2 == 1 {
                 let wg = table.wg[i / 2] * jac;
@@ -160,7 +171,7 @@ fn rule<F: FnMut(f64, &mut [Complex64])>(
         b,
         kind,
         value: k,
-        error: err2.sqrt() * h.abs(),
+        error: err2.sqrt().max(content.iter().copied().fold(0.0, f64::max)) * h.abs(),
     })
 }
 
