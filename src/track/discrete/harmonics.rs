@@ -73,7 +73,9 @@ pub struct HarmonicsOptions {
 impl Default for HarmonicsOptions {
     /// `rel_tol = 1e-5` (on the conservative `|K15 - G7|` estimate; the
     /// actual error, measured against `rel_tol = 1e-10`, was at most
-    /// 3.5e-7 of `alpha_0` for UIC60 on pads and sleepers, 0..2 kHz, 30 m/s),
+    /// 3.5e-7 of `alpha_0` for UIC60 on pads and sleepers, 0..2 kHz, 30 m/s;
+    /// over 1080 cases of four discrete tracks, both rail beams,
+    /// `|f| <= 5` kHz, `V = 0..100` m/s, at most 1.1e-6, Timoshenko 5.5e-7),
     /// `max_evaluations = 400_000`.
     fn default() -> Self {
         HarmonicsOptions {
