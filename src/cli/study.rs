@@ -8,13 +8,15 @@ use serde_json::json;
 use wheelrail::config::{sweep_velocities, Config};
 use wheelrail::output::{ensure_dir, write_atomic};
 use wheelrail::report::write_report;
-use wheelrail::study::{fig2_csv, headline, PointKey, Shard, SweepPoint};
+use wheelrail::study::{fig2_csv, headline, Companions, PointKey, Shard, SweepPoint};
 use wheelrail::system::System;
 use wheelrail::time_domain::RunSettings;
-use wheelrail::validation::validate;
+use wheelrail::validation::{study_small_runs, validate_precomputed, Precomputed};
 
 use super::merge::{write_job, Job};
-use super::sweep::{report_shard, rows_json, stored_points, stored_sweep, write_sweep_outputs};
+use super::sweep::{
+    report_shard, rows_json, stored_points, stored_points_with, write_sweep_outputs, SweepOutcome,
+};
 
 /// `wheelrail study`; with a shard only its share of the sweep's points.
 pub fn study_command(cfg: &Config, out: &Path, shard: Option<Shard>) -> anyhow::Result<bool> {
@@ -59,7 +61,22 @@ pub fn study_command(cfg: &Config, out: &Path, shard: Option<Shard>) -> anyhow::
         )?;
         return report_shard(shard, "study", out, share.len(), keys.len(), &o, false);
     }
-    let sweep = stored_sweep(&system, cfg, &base, &velocities, Some(&points), &[])?;
+    // the validation's small-amplitude runs at the sweep's velocities and
+    // the Fig. 2 run are computed by the sweep's jobs, on their solvers
+    let companions = Companions::new(study_small_runs(&system)?, true);
+    let keys: Vec<PointKey> = velocities.iter().map(|&v| PointKey::velocity(v)).collect();
+    let sweep: SweepOutcome = stored_points_with(
+        &system,
+        cfg,
+        &base,
+        &keys,
+        Some(&points),
+        &[],
+        "velocities",
+        Some(&companions),
+    )?
+    .into();
+    let found = companions.take();
     write_sweep_outputs(out, cfg, &system, &sweep)?;
     let pts: Vec<&SweepPoint> = sweep.points.iter().collect();
     let head = headline(&pts);
@@ -72,10 +89,15 @@ pub fn study_command(cfg: &Config, out: &Path, shard: Option<Shard>) -> anyhow::
     )?;
     // the validation harness, on the same sweep (it adds Fig. 2 at the critical velocity)
     let vstart = Instant::now();
-    let (val, ctx) = validate(
+    let (val, ctx) = validate_precomputed(
         cfg,
         false,
-        Some((sweep.points.clone(), sweep.failures.clone())),
+        Precomputed {
+            sweep: (sweep.points.clone(), sweep.failures.clone()),
+            small: found.small,
+            largest: found.largest,
+            system: Some(system.clone()),
+        },
     )?;
     let figs = write_report(&out.join("validation"), &val, &ctx)?;
     let validation_s = vstart.elapsed().as_secs_f64();

@@ -12,7 +12,9 @@ use serde_json::json;
 use wheelrail::config::{sweep_velocities, Config};
 use wheelrail::output::{ensure_dir, write_atomic};
 use wheelrail::report::fig3_figures;
-use wheelrail::study::{headline, run_points, sweep_csv, PointKey, PointStore, Shard, SweepPoint};
+use wheelrail::study::{
+    headline, run_points_with, sweep_csv, Companions, PointKey, PointStore, Shard, SweepPoint,
+};
 use wheelrail::system::System;
 use wheelrail::time_domain::RunSettings;
 
@@ -74,6 +76,22 @@ pub fn stored_points(
     given: &[&str],
     noun: &str,
 ) -> anyhow::Result<PointsOutcome> {
+    stored_points_with(system, cfg, base, keys, store_dir, given, noun, None)
+}
+
+/// [`stored_points`] with the companion runs at the points computed now
+/// (not at the stored ones).
+#[allow(clippy::too_many_arguments)]
+pub fn stored_points_with(
+    system: &System,
+    cfg: &Config,
+    base: &RunSettings,
+    keys: &[PointKey],
+    store_dir: Option<&Path>,
+    given: &[&str],
+    noun: &str,
+    companions: Option<&Companions>,
+) -> anyhow::Result<PointsOutcome> {
     let start = Instant::now();
     let store = match store_dir {
         Some(d) => Some(PointStore::new(d, cfg, base)?),
@@ -111,7 +129,7 @@ pub fn stored_points(
     }
     let count = AtomicUsize::new(resumed);
     let save_error: Mutex<Option<String>> = Mutex::new(None);
-    let results = run_points(system, base, &todo_keys, |i, r| {
+    let results = run_points_with(system, base, &todo_keys, companions, |i, r| {
         let n = count.fetch_add(1, Ordering::SeqCst) + 1;
         let key = &todo_keys[i];
         match r {
@@ -175,22 +193,6 @@ pub fn stored_points(
         computed,
         wall_time_s: start.elapsed().as_secs_f64(),
     })
-}
-
-/// Runs the sweep in parallel; with `store_dir` every finished velocity is
-/// written there at once and velocities already stored for the same inputs
-/// are skipped (see [`stored_points`]).
-pub fn stored_sweep(
-    system: &System,
-    cfg: &Config,
-    base: &RunSettings,
-    velocities: &[f64],
-    store_dir: Option<&Path>,
-    given: &[&str],
-) -> anyhow::Result<SweepOutcome> {
-    let keys: Vec<PointKey> = velocities.iter().map(|&v| PointKey::velocity(v)).collect();
-    let o = stored_points(system, cfg, base, &keys, store_dir, given, "velocities")?;
-    Ok(o.into())
 }
 
 /// What a shard prints and returns: its points are its result (merge the

@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{fmt_value, Error, ParameterError};
 use crate::frequency::{linear_response, LinearResponse};
 use crate::system::System;
-use crate::time_domain::{RunResult, RunSettings, RunSummary, Solver};
+use crate::time_domain::{ResolvedRun, RunResult, RunSettings, RunSummary, Solver};
 
 /// One point of a sweep or a map: the non-linear run and the linear
 /// prediction.
@@ -154,6 +154,131 @@ pub fn run_point_at(
     ))
 }
 
+/// Further runs a caller wants at some points of a sweep, computed by the
+/// point's own job with its solver (the track kernel and plan do not depend
+/// on the amplitude), so that they cost no second setup: runs at other
+/// corrugation amplitudes at given velocities, and the run with the largest
+/// `Q_max` kept with its history (the sweep's critical velocity, Fig. 2).
+/// Each run is what [`run_point`] computes for its velocity and amplitude.
+#[derive(Debug, Default)]
+pub struct Companions {
+    /// `(amplitude m, velocity m/s)` of the extra runs; a velocity matches a
+    /// point of the sweep only if it is the same number.
+    pub runs: Vec<(f64, f64)>,
+    /// Keep the run with the largest `Q_max` (ties: the larger velocity,
+    /// as [`headline`] picks) with its history.
+    pub keep_largest: bool,
+    found: std::sync::Mutex<CompanionRuns>,
+}
+
+/// What [`Companions`] collected.
+#[derive(Debug, Default)]
+pub struct CompanionRuns {
+    /// `(amplitude m, velocity m/s, point)` of the extra runs that finished.
+    pub small: Vec<(f64, f64, SweepPoint)>,
+    /// The run with the largest `Q_max` of the points computed.
+    pub largest: Option<RunResult>,
+}
+
+impl Companions {
+    /// Extra runs `runs` (`(amplitude m, velocity m/s)`), and the largest
+    /// run kept if `keep_largest`.
+    pub fn new(runs: Vec<(f64, f64)>, keep_largest: bool) -> Self {
+        Companions {
+            runs,
+            keep_largest,
+            found: std::sync::Mutex::new(CompanionRuns::default()),
+        }
+    }
+
+    /// The runs collected so far.
+    pub fn take(&self) -> CompanionRuns {
+        let mut g = self.found.lock().unwrap_or_else(|p| p.into_inner());
+        std::mem::take(&mut *g)
+    }
+
+    /// The extra runs at the point `key` with the solver of its run
+    /// (`resolved`), and the point's run kept if it is the largest so far.
+    fn at_point(
+        &self,
+        system: &System,
+        settings: &RunSettings,
+        resolved: &ResolvedRun,
+        solver: &Solver,
+        result: &RunResult,
+    ) {
+        let mut small = Vec::new();
+        for &(a, v) in &self.runs {
+            if v != settings.velocity {
+                continue;
+            }
+            let run = || -> Result<SweepPoint, Error> {
+                let mut s = settings.clone();
+                s.amplitude = a;
+                let r = s.resolve(system)?;
+                let summary = if (ResolvedRun {
+                    amplitude: a,
+                    ..*resolved
+                }) == r
+                {
+                    solver.run(a)?.summary
+                } else {
+                    Solver::new(system, r)?.run(a)?.summary
+                };
+                Ok(SweepPoint {
+                    linear: linear_response(system, v, a, s.wavelength)?,
+                    summary,
+                })
+            };
+            // a failed extra run is left out: its consumer runs it again
+            if let Ok(p) = run() {
+                small.push((a, v, p));
+            }
+        }
+        let mut g = self.found.lock().unwrap_or_else(|p| p.into_inner());
+        g.small.extend(small);
+        if self.keep_largest {
+            let key = |r: &RunResult| (r.summary.q_max_n, r.summary.velocity_m_per_s);
+            let larger = g.largest.as_ref().is_none_or(|b| {
+                let (q, v) = (key(result), key(b));
+                q.0.total_cmp(&v.0).then(q.1.total_cmp(&v.1)).is_gt()
+            });
+            if larger {
+                g.largest = Some(result.clone());
+            }
+        }
+    }
+}
+
+/// Runs one point of a sweep or a map, and the companion runs at it.
+///
+/// # Errors
+/// As [`run_point_at`].
+pub fn run_point_with(
+    system: &System,
+    base: &RunSettings,
+    key: &PointKey,
+    companions: Option<&Companions>,
+) -> Result<SweepPoint, Error> {
+    let Some(c) = companions else {
+        return run_point_at(system, base, key).map(|(p, _)| p);
+    };
+    let s = key.settings(base);
+    let point = || -> Result<_, Error> {
+        let resolved = s.resolve(system)?;
+        let solver = Solver::new(system, resolved)?;
+        let result = solver.run(s.amplitude)?;
+        let linear = linear_response(system, s.velocity, s.amplitude, s.wavelength)?;
+        c.at_point(system, &s, &resolved, &solver, &result);
+        Ok((result, linear))
+    };
+    let (result, linear) = point().map_err(crate::config::keyed)?;
+    Ok(SweepPoint {
+        summary: result.summary,
+        linear,
+    })
+}
+
 /// Runs every velocity (in parallel); `on_done(index, result)` is called as
 /// each finishes (from worker threads). Results are returned in the order of
 /// `velocities`; a failed velocity is an `Err` in its slot and does not stop
@@ -181,10 +306,24 @@ pub fn run_points<F>(
 where
     F: Fn(usize, &Result<SweepPoint, Error>) + Sync,
 {
+    run_points_with(system, base, keys, None, on_done)
+}
+
+/// [`run_points`] with the companion runs at each point.
+pub fn run_points_with<F>(
+    system: &System,
+    base: &RunSettings,
+    keys: &[PointKey],
+    companions: Option<&Companions>,
+    on_done: F,
+) -> Vec<Result<SweepPoint, Error>>
+where
+    F: Fn(usize, &Result<SweepPoint, Error>) + Sync,
+{
     keys.par_iter()
         .enumerate()
         .map(|(i, k)| {
-            let r = run_point_at(system, base, k).map(|(p, _)| p);
+            let r = run_point_with(system, base, k, companions);
             on_done(i, &r);
             r
         })

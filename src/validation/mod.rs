@@ -10,8 +10,10 @@
 //! ([`EVALUATORS`]); [`registry`] checks the registry against it.
 //!
 //! Expensive inputs shared by several cases are computed once: the
-//! non-linear sweep (or the one the study already has, [`Context::set_sweep`]),
-//! then, in one parallel pass ([`run_cases`]), the small-amplitude runs (one
+//! non-linear sweep (or the one the study already has, [`Context::set_sweep`],
+//! with the small-amplitude runs and the Fig. 2 run its jobs computed on
+//! their solvers, [`validate_precomputed`]), then, in one parallel pass
+//! ([`run_cases`]), the small-amplitude runs still missing (one
 //! solver per velocity for all its amplitudes), the Fig. 2 run at the
 //! critical velocity and every case that reads none of those runs, and last
 //! the cases that do. Every job is a pure function of its inputs and the
@@ -101,9 +103,19 @@ impl Context {
     /// # Errors
     /// As [`System::new`].
     pub fn new(config: &Config, quick: bool) -> Result<Self, Error> {
-        Ok(Context {
+        Ok(Self::with_system(
+            config,
+            System::from_config(config)?,
+            quick,
+        ))
+    }
+
+    /// The context of `config` with its already built `system` (its
+    /// memoised contact resonances are reused) and empty caches.
+    pub fn with_system(config: &Config, system: System, quick: bool) -> Self {
+        Context {
             config: config.clone(),
-            system: System::from_config(config)?,
+            system,
             quick,
             is_default: *config == Config::default(),
             sweep: Vec::new(),
@@ -111,7 +123,7 @@ impl Context {
             small: BTreeMap::new(),
             critical_run: None,
             periodic: std::sync::Mutex::new(BTreeMap::new()),
-        })
+        }
     }
 
     /// The velocities of the sweep: the `[study]` grid; in quick mode every
@@ -201,6 +213,8 @@ impl Context {
         }
         wanted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
         wanted.dedup();
+        // the runs given with the sweep are not run again
+        wanted.retain(|&(a, v)| !self.small.contains_key(&key(a, v)));
         fn group_of(groups: &mut Vec<RunGroup>, v: f64) -> &mut RunGroup {
             let i = match groups.iter().position(|g| g.velocity == v) {
                 Some(i) => i,
@@ -220,7 +234,13 @@ impl Context {
             group_of(&mut groups, v).small.push(a);
         }
         if let Some(h) = self.headline() {
-            group_of(&mut groups, h.critical_velocity_m_per_s).fig2 = true;
+            let given = self
+                .critical_run
+                .as_ref()
+                .is_some_and(|r| r.summary.velocity_m_per_s == h.critical_velocity_m_per_s);
+            if !given {
+                group_of(&mut groups, h.critical_velocity_m_per_s).fig2 = true;
+            }
         }
         groups.sort_by(|a, b| a.velocity.total_cmp(&b.velocity));
         Ok(groups)
@@ -483,6 +503,51 @@ pub const LIBRARY_LABEL: &str = "library";
 /// with their errors.
 pub type PrecomputedSweep = (Vec<SweepPoint>, Vec<(f64, String)>);
 
+/// What a study brings to its validation: the sweep, the small-amplitude
+/// runs its jobs computed on their solvers ([`study_small_runs`]), the run
+/// with the largest `Q_max` with its history, and its system.
+pub struct Precomputed {
+    /// The sweep.
+    pub sweep: PrecomputedSweep,
+    /// `(amplitude m, velocity m/s, point)` of small-amplitude runs, each
+    /// what the validation would compute for it.
+    pub small: Vec<(f64, f64, SweepPoint)>,
+    /// A run at the configured corrugation with its history; used for
+    /// Fig. 2 if it is at the sweep's critical velocity.
+    pub largest: Option<RunResult>,
+    /// The system of the configuration, if already built.
+    pub system: Option<System>,
+}
+
+/// The cases the validation of a study runs: every case (or the quick
+/// subset) but those of the model family labelled [`LIBRARY_LABEL`].
+fn study_cases(quick: bool) -> Result<Vec<Case>, Error> {
+    Ok(expand(&registry()?, quick)
+        .into_iter()
+        .filter(|c| !c.spec.labels.iter().any(|l| l == LIBRARY_LABEL))
+        .collect())
+}
+
+/// The small-amplitude runs `(amplitude m, velocity m/s)` the validation of
+/// a study on `system` asks for (the full set, not the quick one), so that
+/// the study's sweep can compute them at its points.
+///
+/// # Errors
+/// [`Error`] if the registry is broken.
+pub fn study_small_runs(system: &System) -> Result<Vec<(f64, f64)>, Error> {
+    let support = Support::of(system);
+    let mut wanted = Vec::new();
+    for c in study_cases(false)?
+        .iter()
+        .filter(|c| c.spec.applies_to.is_none_or(|a| a == support))
+    {
+        wanted.extend((evaluator(&c.spec.evaluator)?.runs)(&c.spec));
+    }
+    wanted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    wanted.dedup();
+    Ok(wanted)
+}
+
 /// Runs the registry (all cases, or the quick subset) on a configuration;
 /// `sweep` may supply an already computed sweep.
 ///
@@ -493,20 +558,64 @@ pub fn validate(
     quick: bool,
     sweep: Option<PrecomputedSweep>,
 ) -> Result<(Validation, Context), Error> {
-    let start = Instant::now();
-    let specs = registry()?;
-    // the study (which brings its sweep) validates its case: the checks of
-    // the model family labelled "library" (fixed presets, independent of
-    // the configuration) run in `wheelrail validate` only
-    let cases: Vec<Case> = expand(&specs, quick)
-        .into_iter()
-        .filter(|c| sweep.is_none() || !c.spec.labels.iter().any(|l| l == LIBRARY_LABEL))
-        .collect();
-    let mut ctx = Context::new(config, quick)?;
-    if let Some((p, f)) = sweep {
-        ctx.set_sweep(p, f);
+    match sweep {
+        Some(sweep) => validate_precomputed(
+            config,
+            quick,
+            Precomputed {
+                sweep,
+                small: Vec::new(),
+                largest: None,
+                system: None,
+            },
+        ),
+        None => {
+            let start = Instant::now();
+            let cases = expand(&registry()?, quick);
+            let ctx = Context::new(config, quick)?;
+            finish(start, ctx, &cases, quick)
+        }
     }
-    let results = run_cases(&mut ctx, &cases)?;
+}
+
+/// The validation of a study: its case (the checks of the model family
+/// labelled [`LIBRARY_LABEL`], fixed presets independent of the
+/// configuration, run in `wheelrail validate` only) on what the study has
+/// computed; only the runs it lacks are run.
+///
+/// # Errors
+/// [`Error`] if the registry is broken or the configuration invalid.
+pub fn validate_precomputed(
+    config: &Config,
+    quick: bool,
+    pre: Precomputed,
+) -> Result<(Validation, Context), Error> {
+    let start = Instant::now();
+    let cases = study_cases(quick)?;
+    let mut ctx = match pre.system {
+        Some(system) => Context::with_system(config, system, quick),
+        None => Context::new(config, quick)?,
+    };
+    let (p, f) = pre.sweep;
+    ctx.set_sweep(p, f);
+    ctx.small
+        .extend(pre.small.into_iter().map(|(a, v, p)| (key(a, v), p)));
+    // Fig. 2 is the run at the sweep's critical velocity
+    let critical = ctx.headline().map(|h| h.critical_velocity_m_per_s);
+    ctx.critical_run = pre
+        .largest
+        .filter(|r| Some(r.summary.velocity_m_per_s) == critical);
+    finish(start, ctx, &cases, quick)
+}
+
+/// Runs `cases` on `ctx` and counts the results.
+fn finish(
+    start: Instant,
+    mut ctx: Context,
+    cases: &[Case],
+    quick: bool,
+) -> Result<(Validation, Context), Error> {
+    let results = run_cases(&mut ctx, cases)?;
     let failed = results.iter().filter(|r| !r.pass).count();
     Ok((
         Validation {
