@@ -7,6 +7,13 @@ use wheelrail::config::Config;
 use wheelrail::system::System;
 use wheelrail::time_domain::{run, RunSettings, STEADY_STOP_CYCLES};
 
+/// The bound: a run stops within this many cycles of the start of
+/// its steady state.
+const MOST_CYCLES_PAST_THE_START: f64 = 20.0;
+/// Samples the monitor reads past the end of the last cycle (the
+/// refinement of its extrema) plus one for the rounding of a cycle's end.
+const SAMPLES_PAST_THE_LAST_CYCLE: f64 = 3.0;
+
 #[test]
 fn the_automatic_duration_stops_at_the_steady_state() {
     let cfg = Config::default();
@@ -27,6 +34,15 @@ fn the_automatic_duration_stops_at_the_steady_state() {
             early.steady_state_start_s, early.steady_cycles, full.steady_state_start_s
         );
         assert!(early.steady_cycles >= STEADY_STOP_CYCLES);
+        let period = 1.0 / early.excitation_frequency_hz;
+        let bound = early.steady_state_start_s
+            + MOST_CYCLES_PAST_THE_START * period
+            + SAMPLES_PAST_THE_LAST_CYCLE * early.time_step_s;
+        assert!(
+            marched <= bound,
+            "V = {v}: marched {marched} s, more than {MOST_CYCLES_PAST_THE_START} cycles past the steady start {} s",
+            early.steady_state_start_s
+        );
         assert!(
             early.steps < full.steps / 2,
             "{} vs {}",

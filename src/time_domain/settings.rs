@@ -27,10 +27,16 @@ pub const MIN_STEPS_PER_RESONANCE: f64 = 10.0;
 pub const DEFAULT_STEPS_PER_CYCLE: usize = 128;
 /// Default steps per period of the contact resonance.
 pub const DEFAULT_STEPS_PER_RESONANCE: f64 = 32.0;
-/// A run with the automatic duration stops this many whole cycles into its
-/// steady state (the duration is then an upper limit); a duration set by the
-/// user is marched in full.
-pub const STEADY_STOP_CYCLES: usize = 12;
+/// A run with the automatic duration stops at the end of the first cycle
+/// whose steady window (the cycles within the steady-state tolerance of it,
+/// as the analysis finds them) holds this many whole cycles: the fewest the
+/// analysis accepts ([`crate::analysis::MIN_STEADY_CYCLES`]), so the window
+/// is bounded below by it and above by how far it can grow in one cycle (a
+/// new last cycle nearer the earlier ones of a beating transient can take
+/// in several at once; with 12 it grew from 8 to 24 at 84 m/s, with 8 it
+/// holds 8 there and 11 at 30 m/s). The duration is then an upper limit; a
+/// duration set by the user is marched in full.
+pub const STEADY_STOP_CYCLES: usize = crate::analysis::MIN_STEADY_CYCLES;
 /// Largest number of steps of one run.
 pub const MAX_STEPS: usize = 1 << 22;
 /// The default duration lets the slowest wheelset mode decay by this factor
