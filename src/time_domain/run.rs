@@ -204,8 +204,6 @@ pub struct Solver<'s> {
     /// with the smallest stage that holds it (kernels and plan sized to it).
     capacities: Vec<usize>,
     stages: Mutex<Vec<Arc<Stage>>>,
-    /// The first stage's wheel kernel, computed with the track kernel.
-    first_wheel: Mutex<Option<Vec<f64>>>,
     full: OnceLock<Kernels>,
     setup_time: f64,
 }
@@ -264,47 +262,7 @@ impl<'s> Solver<'s> {
     /// As [`crate::green::TrackGreen::new`].
     pub fn new(system: &'s System, run: ResolvedRun) -> Result<Self, Error> {
         let start = Instant::now();
-        let mut capacities = Vec::new();
-        if let (Some(_), Some(f)) = (run.stop_after_cycles, run.repeat_hz) {
-            let t0 = FIRST_STAGE_DECAY_FRACTION * super::settings::decay_time(system)
-                + FIRST_STAGE_CYCLES / f;
-            let mut c = ((t0 / run.dt).ceil() as usize).max(1);
-            while c < run.steps {
-                capacities.push(c);
-                c *= 2;
-            }
-        }
-        capacities.push(run.steps);
-        // the first stage's wheel kernel does not depend on the track:
-        // computed beside the track kernel (the same numbers, on a second
-        // thread when one is free)
-        let (rail, first_wheel) = rayon::join(
-            || Self::rail_kernel(system, &run),
-            || wheel_weights(system.modes(), run.dt, capacities[0]),
-        );
-        let (rail, periodic, rail_diagnostics) = rail?;
-        Ok(Solver {
-            system,
-            run,
-            rail,
-            periodic,
-            rail_diagnostics,
-            capacities,
-            stages: Mutex::new(Vec::new()),
-            first_wheel: Mutex::new(Some(first_wheel)),
-            full: OnceLock::new(),
-            setup_time: start.elapsed().as_secs_f64(),
-        })
-    }
-
-    /// The track kernel of `run` (the real part of `g_0`'s weights and the
-    /// harmonics' kernels on a periodic track) and its diagnostics.
-    #[allow(clippy::type_complexity)]
-    fn rail_kernel(
-        system: &System,
-        run: &ResolvedRun,
-    ) -> Result<(Arc<Vec<f64>>, Option<Arc<PeriodicGreen>>, GreenDiagnostics), Error> {
-        Ok(match run.track_harmonics {
+        let (rail, periodic, rail_diagnostics) = match run.track_harmonics {
             Some(m) => {
                 let pg = PeriodicGreen::new(
                     system.track(),
@@ -335,6 +293,28 @@ impl<'s> Solver<'s> {
                 )?;
                 (Arc::new(tg.weights().to_vec()), None, tg.diagnostics())
             }
+        };
+        let mut capacities = Vec::new();
+        if let (Some(_), Some(f)) = (run.stop_after_cycles, run.repeat_hz) {
+            let t0 = FIRST_STAGE_DECAY_FRACTION * super::settings::decay_time(system)
+                + FIRST_STAGE_CYCLES / f;
+            let mut c = ((t0 / run.dt).ceil() as usize).max(1);
+            while c < run.steps {
+                capacities.push(c);
+                c *= 2;
+            }
+        }
+        capacities.push(run.steps);
+        Ok(Solver {
+            system,
+            run,
+            rail,
+            periodic,
+            rail_diagnostics,
+            capacities,
+            stages: Mutex::new(Vec::new()),
+            full: OnceLock::new(),
+            setup_time: start.elapsed().as_secs_f64(),
         })
     }
 
@@ -368,16 +348,7 @@ impl<'s> Solver<'s> {
         while stages.len() <= k {
             let start = Instant::now();
             let capacity = self.capacities[stages.len()];
-            let first = match stages.len() {
-                0 => self
-                    .first_wheel
-                    .lock()
-                    .unwrap_or_else(|p| p.into_inner())
-                    .take(),
-                _ => None,
-            };
-            let wheel =
-                first.unwrap_or_else(|| wheel_weights(self.system.modes(), self.run.dt, capacity));
+            let wheel = wheel_weights(self.system.modes(), self.run.dt, capacity);
             let combined: Vec<f64> = wheel
                 .iter()
                 .zip(self.rail.iter())
