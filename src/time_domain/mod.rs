@@ -31,6 +31,7 @@ pub mod finite_track;
 pub mod march;
 pub mod moving_load;
 pub mod periodic;
+mod results;
 pub mod run;
 pub mod settings;
 

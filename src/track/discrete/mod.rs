@@ -55,6 +55,7 @@ use crate::track::rail::RailBeam;
 mod bands;
 pub mod harmonics;
 mod quadrature;
+mod tail;
 mod transfer;
 
 pub use harmonics::{receptance_harmonics, receptance_harmonics_grid, HarmonicsOptions};
