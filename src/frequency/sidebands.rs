@@ -449,13 +449,18 @@ pub fn balance_compliance(
 /// `n + P`, as [`parametric_harmonic_balance`] and [`balance_compliance`]
 /// return them) and the static load `q0` (N).
 pub fn parametric_force_samples(d: &[Complex64], q0: f64, n: usize) -> Vec<f64> {
-    let pbi = (d.len() / 2) as i64;
     (0..n)
-        .map(|i| {
-            let th = 2.0 * PI * i as f64 / n as f64;
-            q0 + (-pbi..=pbi)
-                .map(|k| (d[(k + pbi) as usize] * Complex64::from_polar(1.0, k as f64 * th)).re)
-                .sum::<f64>()
-        })
+        .map(|i| balance_force(d, q0, 2.0 * PI * i as f64 / n as f64))
         .collect()
+}
+
+/// `Q0 + sum_n D_n e^{i n theta}` (N) of the balance harmonics `d`
+/// (`n = -P..P`, index `n + P`) at the bay phase `theta` (rad).
+pub fn balance_force(d: &[Complex64], q0: f64, theta: f64) -> f64 {
+    let p = (d.len() / 2) as i64;
+    q0 + d
+        .iter()
+        .zip(-p..=p)
+        .map(|(dn, n)| (dn * Complex64::from_polar(1.0, n as f64 * theta)).re)
+        .sum::<f64>()
 }

@@ -136,12 +136,25 @@ pub fn run_point_at(
     base: &RunSettings,
     key: &PointKey,
 ) -> Result<(SweepPoint, RunResult), Error> {
+    run_point_and_companions(system, base, key, None)
+}
+
+/// [`run_point_at`] with the companion runs at the point, on its solver.
+fn run_point_and_companions(
+    system: &System,
+    base: &RunSettings,
+    key: &PointKey,
+    companions: Option<&Companions>,
+) -> Result<(SweepPoint, RunResult), Error> {
     let s = key.settings(base);
     let point = || -> Result<_, Error> {
         let resolved = s.resolve(system)?;
         let solver = Solver::new(system, resolved)?;
         let result = solver.run(s.amplitude)?;
         let linear = linear_response(system, s.velocity, s.amplitude, s.wavelength)?;
+        if let Some(c) = companions {
+            c.at_point(system, &s, &resolved, &solver, &result);
+        }
         Ok((result, linear))
     };
     let (result, linear) = point().map_err(crate::config::keyed)?;
@@ -260,23 +273,7 @@ pub fn run_point_with(
     key: &PointKey,
     companions: Option<&Companions>,
 ) -> Result<SweepPoint, Error> {
-    let Some(c) = companions else {
-        return run_point_at(system, base, key).map(|(p, _)| p);
-    };
-    let s = key.settings(base);
-    let point = || -> Result<_, Error> {
-        let resolved = s.resolve(system)?;
-        let solver = Solver::new(system, resolved)?;
-        let result = solver.run(s.amplitude)?;
-        let linear = linear_response(system, s.velocity, s.amplitude, s.wavelength)?;
-        c.at_point(system, &s, &resolved, &solver, &result);
-        Ok((result, linear))
-    };
-    let (result, linear) = point().map_err(crate::config::keyed)?;
-    Ok(SweepPoint {
-        summary: result.summary,
-        linear,
-    })
+    run_point_and_companions(system, base, key, companions).map(|(p, _)| p)
 }
 
 /// Runs every velocity (in parallel); `on_done(index, result)` is called as

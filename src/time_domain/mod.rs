@@ -41,7 +41,7 @@ pub use march::{
     march, ContactResponse, KernelResponse, MarchContact, MarchStats, MAX_NEWTON_ITERATIONS,
 };
 pub use moving_load::moving_load_from_rest;
-pub use periodic::{balance_extrema, balance_force, SmoothRail};
+pub use periodic::{balance_extrema, SmoothRail};
 pub use run::{run, RunResult, RunSummary, Solver, TimeHistory, TransientResult};
 pub use settings::{
     ResolvedRun, RunSettings, DEFAULT_STEPS_PER_CYCLE, DEFAULT_STEPS_PER_RESONANCE, MAX_STEPS,

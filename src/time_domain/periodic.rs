@@ -16,7 +16,7 @@ use super::ParametricState;
 use crate::analysis::SteadyState;
 use crate::convolution::{CausalConvolution, ConvolutionError, FastConvolutionPlan};
 use crate::error::{Error, NumericalError};
-use crate::frequency::sidebands::Sidebands;
+use crate::frequency::sidebands::{balance_force, Sidebands};
 use crate::green::PeriodicGreen;
 
 /// The periodic-track response: `base` convolves the combined real kernel
@@ -160,17 +160,6 @@ impl ParametricRun {
             None => balance_force(&self.balance, q0, self.sidebands.omega_l * t),
         }
     }
-}
-
-/// `Q0 + sum_n D_n e^{i n theta}` (N) of the balance harmonics `d`
-/// (`n = -P..P`, index `n + P`) at the bay phase `theta` (rad).
-pub fn balance_force(d: &[Complex64], q0: f64, theta: f64) -> f64 {
-    let p = (d.len() / 2) as i64;
-    q0 + d
-        .iter()
-        .zip(-p..=p)
-        .map(|(dn, n)| (dn * Complex64::from_polar(1.0, n as f64 * theta)).re)
-        .sum::<f64>()
 }
 
 /// Samples per force harmonic and bay of the search for the extrema of
