@@ -198,8 +198,10 @@ pub(super) fn periodic_response<E: CausalConvolution>(
     harmonics: Vec<(E, E)>,
     dt: f64,
 ) -> PeriodicResponse<E> {
+    // a harmonic below the tail tolerance over its whole length has no
+    // stored weights (support 0): its first weight is zero
     let g0 = (1..=pg.harmonics() as i64)
-        .map(|p| pg.weights(p)[0])
+        .map(|p| pg.weights(p).first().copied().unwrap_or_default())
         .collect();
     PeriodicResponse::new(base, g00, harmonics, g0, pg.support_passing_rad_s() * dt)
 }
