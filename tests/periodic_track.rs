@@ -248,3 +248,36 @@ fn parametric_state_by_balance_agrees_with_the_smooth_march() {
         "{worst} of {range}"
     );
 }
+
+/// Near `lambda = L / n` the sideband `-n` approaches zero frequency, where
+/// the free wheelset's receptance is unbounded and `D_{-n}` vanishes like
+/// `Omega_{-n}^2`; at `1e-6` relative detuning that is below `1e-9` of
+/// `|D_0|`, so the system at `L / n` and beside it agree within this
+/// fraction of `|D_0|` (the harmonics' quadrature tolerance, 1e-6, on the
+/// two slightly different frequencies).
+const COMMENSURATE_LIMIT_REL: f64 = 1e-5;
+
+/// A corrugation of wavelength `L / n` (a harmonic of the support passing):
+/// the sideband response is finite, its sideband at zero frequency is zero
+/// and it is the limit of the responses beside it (it was NaN: the free
+/// wheelset's receptance at zero frequency).
+#[test]
+fn sidebands_at_a_support_passing_harmonic_are_the_limit() {
+    use wheelrail::frequency::sidebands::{balance_compliance, sideband_response};
+    let sys = System::from_config(&Config::preset("ballasted-discrete").unwrap()).unwrap();
+    let pt = sys.track().periodic().unwrap();
+    let (v, p, n) = (40.0, 2, 2);
+    let (c, _) = balance_compliance(&sys, pt, v, p, p).unwrap();
+    let omega_l = 2.0 * PI * v / pt.spacing_m();
+    let at = sideband_response(&sys, pt, n as f64 * omega_l, v, &c).unwrap();
+    assert!(at.force_per_roughness.iter().all(|d| d.is_finite()));
+    assert_eq!(at.at(-n).norm(), 0.0);
+    let d0 = at.at(0).norm();
+    for detune in [1.0 - 1e-6, 1.0 + 1e-6] {
+        let beside = sideband_response(&sys, pt, n as f64 * omega_l * detune, v, &c).unwrap();
+        for k in -(p as i64)..=(p as i64) {
+            let e = (beside.at(k) - at.at(k)).norm() / d0;
+            assert!(e <= COMMENSURATE_LIMIT_REL, "sideband {k}: {e:e} of |D_0|");
+        }
+    }
+}

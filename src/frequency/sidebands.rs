@@ -163,7 +163,11 @@ fn solve_sidebands(
 ) -> Result<Sidebands, Error> {
     let nn = 2 * p + 1;
     let mut rhs = DVector::<Complex64>::zeros(nn);
-    rhs[p] = Complex64::new(1.0, 0.0);
+    // a roughness at zero frequency is a constant height: the free
+    // wheelset follows it without a force
+    if !is_zero_frequency(omega, omega_l) {
+        rhs[p] = Complex64::new(1.0, 0.0);
+    }
     let d = solve(a, rhs)?;
     Ok(Sidebands {
         omega,
@@ -200,6 +204,7 @@ fn operator_with(
     let nn = 2 * p + 1;
     let pi = p as i64;
     let mut a = DMatrix::<Complex64>::zeros(nn, nn);
+    let mut free = Vec::new();
     for n in -pi..=pi {
         let w_n = omega + n as f64 * omega_l;
         let h = harmonics(n)?;
@@ -210,8 +215,30 @@ fn operator_with(
                 a[(i, j)] += wheel(system, w_n);
             }
         }
+        if is_zero_frequency(w_n, omega_l) {
+            free.push((n + pi) as usize);
+        }
+    }
+    // a harmonic at zero frequency (Omega = -n Omega_L: the corrugation's
+    // wavelength is L / n): the free wheelset's receptance is unbounded
+    // there, so D_n = 0 and its equation only fixes the wheelset's offset
+    // (the limit of the system as Omega_n -> 0); the row is D_n = 0
+    for i in free {
+        a.row_mut(i).fill(Complex64::new(0.0, 0.0));
+        a[(i, i)] = Complex64::new(1.0, 0.0);
     }
     Ok(a)
+}
+
+/// A harmonic `Omega_n` (rad/s) within this fraction of the support-passing
+/// frequency of zero is taken as zero in the sideband system (rounding of
+/// `2 pi V / lambda` against `n 2 pi V / L` for `lambda = L / n`).
+pub const ZERO_FREQUENCY_REL: f64 = 1e-9;
+
+/// Whether `w` (rad/s) is zero within [`ZERO_FREQUENCY_REL`] of `omega_l`
+/// (rad/s).
+fn is_zero_frequency(w: f64, omega_l: f64) -> bool {
+    w.abs() <= ZERO_FREQUENCY_REL * omega_l.abs()
 }
 
 fn solve(a: DMatrix<Complex64>, rhs: DVector<Complex64>) -> Result<DVector<Complex64>, Error> {
@@ -300,9 +327,11 @@ pub fn parametric_harmonic_balance(
     let mi = m as i64;
     // the data are made exactly conjugate-symmetric (alpha_{-p}(-W) =
     // conj(alpha_p(W))), so the real force stays real through Newton
-    let mut qs = pt.receptance_harmonics(0.0, v, p)?;
-    for k in 1..=p {
-        qs[p - k] = qs[p + k].conj();
+    // (only |m| <= M drive the balance, so only those are computed: the
+    // force harmonics P may exceed the harmonics' own limit)
+    let mut qs = pt.receptance_harmonics(0.0, v, m)?;
+    for k in 1..=m {
+        qs[m - k] = qs[m + k].conj();
     }
     let positive: Vec<Vec<Complex64>> = (1..=pi)
         .map(|n| pt.receptance_harmonics(n as f64 * omega_l, v, m))
@@ -338,7 +367,7 @@ pub fn parametric_harmonic_balance(
         .iter()
         .map(|&mm| {
             if mm.abs() <= mi {
-                qs[(mm + pi) as usize] * q0
+                qs[(mm + mi) as usize] * q0
             } else {
                 Complex64::new(0.0, 0.0)
             }
