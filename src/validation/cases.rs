@@ -168,6 +168,10 @@ pub const EVALUATORS: &[Evaluator] = &[
     ),
     ev("periodic_balance_slab", periodic::periodic_balance_slab),
     ev(
+        "periodic_harmonics_doubling",
+        periodic::periodic_harmonics_doubling,
+    ),
+    ev(
         "periodic_balance_ballasted",
         periodic::periodic_balance_ballasted,
     ),

@@ -293,3 +293,42 @@ pub(super) fn periodic_balance_ballasted(
 ) -> Result<Measured, Error> {
     balance(ctx, spec, 1)
 }
+
+/// `|Q_max(2M) - Q_max(M)| / Q_max(2M)` of the non-linear run at the case's
+/// velocity on preset `preset` (index into [`PRESETS`]) with `M` =
+/// `harmonics` support-passing harmonics and twice as many, every other
+/// setting the run's own; the detail gives the automatic `M` of
+/// `solver.track_harmonics_tolerance` and its gap to the `2M` run, the
+/// accuracy the default reaches.
+pub(super) fn periodic_harmonics_doubling(
+    _ctx: &Context,
+    spec: &CaseSpec,
+) -> Result<Measured, Error> {
+    let v = arg(spec, "velocity")?;
+    let m = arg(spec, "harmonics")? as usize;
+    let name = PRESETS
+        .get(arg(spec, "preset")? as usize)
+        .ok_or_else(|| Error::Config("no such discrete preset".into()))?;
+    let cfg = Config::preset(name)?;
+    let system = System::from_config(&cfg)?;
+    let q_max = |harmonics: Option<usize>| -> Result<(f64, usize), Error> {
+        let mut s = RunSettings::from_config(&cfg);
+        s.velocity = v;
+        s.track_harmonics = harmonics;
+        let kept = s.resolve(&system)?.track_harmonics.unwrap_or(0);
+        let run = crate::time_domain::run(&system, &s)?;
+        Ok((run.summary.q_max_n, kept))
+    };
+    let (q1, _) = q_max(Some(m))?;
+    let (q2, _) = q_max(Some(2 * m))?;
+    let (qa, ma) = q_max(None)?;
+    m_detail(
+        (q2 - q1).abs() / q2,
+        format!(
+            "{name} at {v} m/s: Q_max {q1:.4} N (M = {m}), {q2:.4} N (M = {}); the automatic M = {ma}: {qa:.4} N, {:.2e} of the M = {} value",
+            2 * m,
+            (qa - q2).abs() / q2,
+            2 * m
+        ),
+    )
+}
