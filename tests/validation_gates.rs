@@ -1,5 +1,5 @@
 //! The verification gates of `cargo test`: the registry is well formed and
-//! its quick subset — every verification case, five velocities of the
+//! its quick subset — every verification case but two long convergence studies, five velocities of the
 //! frequency-domain / time-domain cross-validation, the paper and regression
 //! cases — passes on the built-in defaults. The full registry runs in
 //! `wheelrail validate`.
@@ -36,10 +36,13 @@ fn registry_is_well_formed() {
     };
     assert_eq!(amp(&full), 19);
     assert_eq!(amp(&quick), 5);
-    // every verification case is in the gates
+    // every verification case is in the gates, but for the two convergence
+    // studies (the time step's order; doubling M to 32 support-passing
+    // harmonics, about 30 s and 420 MB): they run in `wheelrail validate`
+    let studies = ["time_step_order", "periodic_harmonics_doubling"];
     let nq: BTreeSet<String> = quick.iter().map(|c| c.name.clone()).collect();
     for c in full.iter().filter(|c| {
-        c.spec.category == Category::Verification && c.spec.evaluator != "time_step_order"
+        c.spec.category == Category::Verification && !studies.contains(&c.spec.evaluator.as_str())
     }) {
         assert!(
             nq.contains(&c.name),

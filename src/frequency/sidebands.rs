@@ -136,6 +136,36 @@ pub fn sideband_response_with_harmonics(
     harmonics: &[Vec<Complex64>],
 ) -> Result<Sidebands, Error> {
     let p = (c.len() - 1) / 4;
+    let a = sideband_operator(system, omega, omega_l, c, harmonics)?;
+    solve_sidebands(a, omega, omega_l, p)
+}
+
+/// The matrix of the sideband system, `A_mn = alpha_w(Omega_m) delta_mn +
+/// alpha_{m-n}(Omega_n, V) + c_{m-n}` (m/N, `m, n = -P..P`, index `+ P`),
+/// with the harmonics given as for [`sideband_response_with_harmonics`]:
+/// `A D = r` for the roughness phasors `r_m` (m) of a profile at all the
+/// wavenumbers `k + 2 pi m / L` gives the force harmonics `D_n` (N), e.g.
+/// for the growth of a pattern along the bay (examples/bloch_growth.rs).
+/// A harmonic at zero frequency has the row `D_n = 0` (the free wheelset).
+///
+/// # Errors
+/// As [`sideband_response_with_harmonics`].
+pub fn sideband_operator(
+    system: &System,
+    omega: f64,
+    omega_l: f64,
+    c: &[Complex64],
+    harmonics: &[Vec<Complex64>],
+) -> Result<DMatrix<Complex64>, Error> {
+    let p = (c.len() - 1) / 4;
+    check_harmonics(harmonics, p)?;
+    operator_with(system, omega, omega_l, c, p, |n| {
+        Ok(harmonics[(n + p as i64) as usize].clone())
+    })
+}
+
+/// `harmonics` holds `2P + 1` lists of `4P + 1` receptance harmonics.
+fn check_harmonics(harmonics: &[Vec<Complex64>], p: usize) -> Result<(), Error> {
     if harmonics.len() != 2 * p + 1 || harmonics.iter().any(|h| h.len() != 4 * p + 1) {
         return Err(ParameterError::Inconsistent {
             parameter: "sideband receptance harmonics".into(),
@@ -148,10 +178,7 @@ pub fn sideband_response_with_harmonics(
         }
         .into());
     }
-    let a = operator_with(system, omega, omega_l, c, p, |n| {
-        Ok(harmonics[(n + p as i64) as usize].clone())
-    })?;
-    solve_sidebands(a, omega, omega_l, p)
+    Ok(())
 }
 
 /// Solves the assembled sideband system for the unit roughness phasor.

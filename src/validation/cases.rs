@@ -25,6 +25,7 @@ use crate::wheelset::Wheelset;
 
 mod excitation;
 mod finite_track;
+mod pattern;
 mod periodic;
 mod track;
 mod wear;
@@ -218,6 +219,11 @@ pub const EVALUATORS: &[Evaluator] = &[
         "wear_pinned_pinned_wavelength",
         wear::wear_pinned_pinned_wavelength,
     ),
+    ev(
+        "wear_pattern_pinned_pinned",
+        pattern::wear_pattern_pinned_pinned,
+    ),
+    ev("wear_pattern_wavelength", pattern::wear_pattern_wavelength),
     ev("wear_loop_bands_slab", wear::wear_loop_bands_slab),
     ev("wear_loop_bands_discrete", wear::wear_loop_bands_discrete),
     ev(

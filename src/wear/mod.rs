@@ -9,13 +9,17 @@
 //!   `G(k, V) = - c_F Re{H_w H_c / (alpha_w + alpha_r + 1/k_H)}` over a map
 //!   of velocities and wavelengths, on the continuous and the discrete
 //!   track (bay-averaged, or with the sidebands of §11.5 and the wear law
-//!   along the bay), and for a traffic mix.
+//!   along the bay), and for a traffic mix;
+//! - [`pattern`]: on the discrete track, the growth of the patterns along
+//!   the bay (a wavelength and its sidebands, the wear's own feedback
+//!   between them): the fastest-growing pattern of each family.
 //!
 //! The physics knows nothing of keys or files: the `[wear]` section of the
 //! configuration builds these models.
 
 pub mod growth;
 pub mod law;
+pub mod pattern;
 pub mod section;
 
 pub use growth::{
@@ -23,6 +27,7 @@ pub use growth::{
     DiscreteTransfer, GrowthMap, GrowthModel, GrowthPoint, TrafficGroup,
 };
 pub use law::{HertzPatch, SlipLaw, WearLaw, WearParams};
+pub use pattern::{PatternGrowth, PatternModel, PATTERN_EDGE_SHARE};
 pub use section::{
     band_growth_linear, log_growth_fit, wear_pass, wear_pass_filtered, PassOutcome, RailSection,
 };
