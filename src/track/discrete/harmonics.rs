@@ -41,7 +41,7 @@ use std::f64::consts::PI;
 
 use num_complex::Complex64;
 
-use super::quadrature::{integrate_pieces, partition, split_at, Partition};
+use super::quadrature::{integrate_pieces, partition, split_at, Kind, Partition};
 use super::tail::Tail;
 use super::{names, DiscreteTrack};
 use crate::error::{Error, ParameterError};
@@ -179,6 +179,25 @@ impl Flexibility {
         }
     }
 
+    /// `out[i] = c H0(k - (i - m) g)` for every `i`: the arithmetic of
+    /// `c * self.at(k - (i - m) g)` (bit for bit) on real and imaginary
+    /// parts, in a loop without branches that the compiler vectorises.
+    #[inline]
+    fn shifted(&self, c: Complex64, k: f64, m: f64, g: f64, out: &mut [Complex64]) {
+        let [a0, a1, a2] = self.a;
+        let [b0, b1] = self.b;
+        for (i, o) in out.iter_mut().enumerate() {
+            let kk = k - (i as f64 - m) * g;
+            let s = kk * kk;
+            let (nr, ni) = (b1.re * s + b0.re, b1.im * s + b0.im);
+            let (tr, ti) = (a2.re * s + a1.re, a2.im * s + a1.im);
+            let (dr, di) = (tr * s + a0.re, ti * s + a0.im);
+            let r = 1.0 / (dr * dr + di * di);
+            let (hr, hi) = ((nr * dr + ni * di) * r, (ni * dr - nr * di) * r);
+            *o = Complex64::new(c.re * hr - c.im * hi, c.re * hi + c.im * hr);
+        }
+    }
+
     #[inline]
     fn at(&self, k: f64) -> Complex64 {
         let s = k * k;
@@ -215,6 +234,66 @@ fn csqrt(z: Complex64) -> Complex64 {
         Complex64::new(t, z.im / (2.0 * t))
     } else {
         Complex64::new(z.im.abs() / (2.0 * t), t.copysign(z.im))
+    }
+}
+
+/// Largest `|x|` (rad) that [`sin_cos`] reduces itself (`|n| < 2^16`
+/// quadrants: `n PIO2_1` is exact, the reduction error below
+/// `|n| 2.1e-21`, 1.4e-16); beyond it (and for non-finite `x`) the
+/// library's.
+const SIN_COS_MAX_ARG: f64 = 1e5;
+
+/// `1.5 * 2^52`: adding and subtracting it rounds to the nearest integer
+/// (baseline x86-64 has no rounding instruction; `f64::round` is a call).
+const ROUND_SHIFT: f64 = 6_755_399_441_055_744.0;
+
+/// `pi / 2` in two parts (fdlibm's `pio2_1`, 33 bits, and `pio2_1t`).
+const PIO2_1: f64 = 1.5707963267341256;
+const PIO2_1T: f64 = 6.077100506506192e-11;
+
+/// fdlibm's minimax coefficients of `sin` and `cos` on `|r| <= pi / 4`.
+const SIN_C: [f64; 6] = [
+    -0.16666666666666632,
+    0.00833333333332249,
+    -0.0001984126982985795,
+    2.7557313707070068e-06,
+    -2.5050760253406863e-08,
+    1.58969099521155e-10,
+];
+const COS_C: [f64; 6] = [
+    0.0416666666666666,
+    -0.001388888888887411,
+    2.480158728947673e-05,
+    -2.7557314351390663e-07,
+    2.087572321298175e-09,
+    -1.1359647557788195e-11,
+];
+
+/// `(sin x, cos x)` inline (the integrand's per-point trigonometry was a
+/// sixth of its cost as library calls): reduction to `|r| <= pi / 4` by
+/// two-part Cody-Waite and fdlibm's kernels; absolute error within
+/// [`tests::SIN_COS_VS_LIBRARY`] of the library's (tested).
+#[inline]
+fn sin_cos(x: f64) -> (f64, f64) {
+    if !(x.abs() < SIN_COS_MAX_ARG) {
+        return x.sin_cos();
+    }
+    let n = (x * std::f64::consts::FRAC_2_PI + ROUND_SHIFT) - ROUND_SHIFT;
+    let r = (x - n * PIO2_1) - n * PIO2_1T;
+    let z = r * r;
+    let [s1, s2, s3, s4, s5, s6] = SIN_C;
+    let [c1, c2, c3, c4, c5, c6] = COS_C;
+    let ps = s2 + z * (s3 + z * (s4 + z * (s5 + z * s6)));
+    let sn = r + z * r * (s1 + z * ps);
+    let pc = z * (c1 + z * (c2 + z * (c3 + z * (c4 + z * (c5 + z * c6)))));
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    let cs = w + (((1.0 - w) - hz) + z * pc);
+    match (n as i64) & 3 {
+        0 => (sn, cs),
+        1 => (cs, -sn),
+        2 => (-sn, -cs),
+        _ => (-cs, sn),
     }
 }
 
@@ -278,7 +357,7 @@ impl AtFrequency {
             flip[j] = u[j].im > 0.0;
             let uu = if flip[j] { -u[j] } else { u[j] };
             // e^{-i uu} = e^{Im uu} (cos Re uu - i sin Re uu)
-            let (sn, cs) = uu.re.sin_cos();
+            let (sn, cs) = sin_cos(uu.re);
             lam[j] = uu.im.exp() * Complex64::new(cs, -sn);
         }
         AtFrequency {
@@ -296,7 +375,7 @@ impl AtFrequency {
     #[inline]
     fn lattice_regular_sum(&self, v: f64) -> Complex64 {
         let series = v.abs() < SERIES_RADIUS;
-        let cv = v.cos();
+        let cv = sin_cos(v).1;
         let mut s = Complex64::new(0.0, 0.0);
         for j in 0..2 {
             let u = self.u[j];
@@ -492,7 +571,14 @@ fn harmonics_from(
             }
             p
         }
-        None => partition(&break_points(track, omega, v, m)),
+        None => {
+            let part = partition(&break_points(track, omega, v, m));
+            if track.p.rail.shear.is_some() {
+                split_zones(part, (2 * m + 1) as f64 * PI / l, TIMOSHENKO_ZONE_SPLIT)
+            } else {
+                part
+            }
+        }
     };
     let inv2pi = 1.0 / (2.0 * PI);
     let clamp = |w: f64| {
@@ -528,14 +614,10 @@ fn harmonics_from(
         let den = num + ks * h0 / l;
         let rden = cdiv(Complex64::new(inv2pi, 0.0), den);
         let common = -ks * h0 / l * rden;
-        // p = -M..M: the shifted wavenumbers k - p g
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = if i == m {
-                h0 * num * rden
-            } else {
-                common * flex.at(k - (i as f64 - m as f64) * g)
-            };
-        }
+        // p = -M..M: the shifted wavenumbers k - p g (one branch-free,
+        // vectorised loop; p = 0 then overwritten)
+        flex.shifted(common, k, m as f64, g, out);
+        out[m] = h0 * num * rden;
         // only the mapped tails reach beyond the outermost zone edges
         if k.abs() > kmax {
             out[m] -= inv2pi * tail.leading(k);
@@ -560,6 +642,35 @@ fn harmonics_from(
         },
         part,
     ))
+}
+
+/// Equal parts into which the starting pieces of the zones `|n| <= M` are
+/// split on a Timoshenko rail: there each zone holds the peak of its own
+/// harmonic `H0(k - 2 pi n / L)` (decaying only like `k^-2`) and was
+/// bisected to 5..12 pieces at 1..2 kHz, so the coarse first levels were
+/// evaluated in vain (measured: 5 % fewer evaluations over 0..5 kHz,
+/// 0..100 m/s; on an Euler-Bernoulli rail the outer zones converge at one
+/// piece and a split costs more than it saves).
+const TIMOSHENKO_ZONE_SPLIT: usize = 3;
+
+/// `part` with every plain piece inside `|k| <= k_m` (1/m) split into
+/// `parts` equal pieces (the ends kept exactly).
+fn split_zones(part: Partition, k_m: f64, parts: usize) -> Partition {
+    let inner = k_m * (1.0 + 1e-12);
+    let mut out = Vec::with_capacity(part.len() * parts);
+    for (a, b, kind) in part {
+        if kind == Kind::Plain && a.abs() <= inner && b.abs() <= inner {
+            let at = |i: usize| match i {
+                0 => a,
+                i if i == parts => b,
+                i => a + (b - a) * i as f64 / parts as f64,
+            };
+            out.extend((0..parts).map(|i| (at(i), at(i + 1), kind)));
+        } else {
+            out.push((a, b, kind));
+        }
+    }
+    out
 }
 
 /// The break points of the wavenumber integral (1/m, sorted): the
@@ -677,6 +788,46 @@ mod tests {
             .map(|(a, b)| (a - b).norm())
             .fold(0.0, f64::max)
             / r[m].norm()
+    }
+
+    /// [`sin_cos`] against the library: two ulp of 1 (the kernels' and the
+    /// reduction's rounding; measured 1.1e-16 on |x| <= 2000).
+    pub(super) const SIN_COS_VS_LIBRARY: f64 = 4.5e-16;
+
+    #[test]
+    fn inline_sin_cos_matches_the_library() {
+        let mut x = -SIN_COS_MAX_ARG * 1.01;
+        let mut worst: f64 = 0.0;
+        while x < SIN_COS_MAX_ARG * 1.01 {
+            for y in [x, x * 1e-3, x * 1e-6] {
+                let ((s, c), (s0, c0)) = (sin_cos(y), y.sin_cos());
+                worst = worst.max((s - s0).abs()).max((c - c0).abs());
+            }
+            x += 0.987_654_321;
+        }
+        assert!(worst <= SIN_COS_VS_LIBRARY, "{worst:e}");
+        // quadrant edges, signed zero, the fallback beyond the range
+        for y in [
+            0.0,
+            -0.0,
+            1e-300,
+            PI / 4.0,
+            PI / 2.0,
+            PI,
+            -PI,
+            3.0 * PI / 2.0,
+            1e6,
+            -3e7,
+        ] {
+            let ((s, c), (s0, c0)) = (sin_cos(y), y.sin_cos());
+            assert!(
+                (s - s0).abs() <= SIN_COS_VS_LIBRARY && (c - c0).abs() <= SIN_COS_VS_LIBRARY,
+                "{y}"
+            );
+        }
+        let (s, c) = sin_cos(f64::NAN);
+        assert!(s.is_nan() && c.is_nan());
+        assert!(sin_cos(f64::INFINITY).0.is_nan());
     }
 
     #[test]

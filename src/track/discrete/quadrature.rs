@@ -138,7 +138,9 @@ fn rule<F: FnMut(f64, &mut [Complex64])>(
                 k[p] += wk * buf[p];
             }
             for (p, c) in content.iter_mut().enumerate() {
-                *c += wk * buf[p].norm();
+                // |f| without hypot's overflow guard (the values here are
+                // far from the range's ends; hypot was 3 % of the cost)
+                *c += wk * buf[p].norm_sqr().sqrt();
             }
             if i % 2 == 1 {
                 let wg = table.wg[i / 2] * jac;
