@@ -21,7 +21,8 @@
 //! wavenumbers in every zone; the tails are mapped to finite intervals
 //! (the Timoshenko integrand decays only like `k^-2`: its leading term,
 //! `Tail`, is integrated over the tails in closed form and only the
-//! remainder by quadrature). Adaptive
+//! remainder by quadrature; on a Timoshenko rail the zones `|n| <= M`
+//! start in `TIMOSHENKO_ZONE_SPLIT` parts). Adaptive
 //! Gauss-Kronrod 7/15, all harmonics from the same evaluations, to the
 //! relative tolerance [`HarmonicsOptions::rel_tol`] of `max_p |alpha_p|`.
 //!
@@ -29,7 +30,8 @@
 //! flexibility's polynomials, the two free waves, their `e^{-i k_j L}`, the
 //! support stiffness) is computed once per evaluation point at `V > 0` and
 //! once per call at `V = 0`; the lattice sum then needs one cosine and the
-//! harmonics one quotient each. [`receptance_harmonics_grid`] computes a
+//! harmonics one quotient each (in one vectorised loop; sines and cosines
+//! inline). [`receptance_harmonics_grid`] computes a
 //! frequency grid in parallel blocks, each frequency of a block after the
 //! first starting from the first one's converged partition (it skips the
 //! coarse levels of the bisection).
@@ -76,7 +78,10 @@ impl Default for HarmonicsOptions {
     /// actual error, measured against `rel_tol = 1e-10`, was at most
     /// 3.5e-7 of `alpha_0` for UIC60 on pads and sleepers, 0..2 kHz, 30 m/s;
     /// over 1080 cases of four discrete tracks, both rail beams,
-    /// `|f| <= 5` kHz, `V = 0..100` m/s, at most 1.1e-6, Timoshenko 5.5e-7),
+    /// `|f| <= 5` kHz, `V = 0..100` m/s, at most 1.1e-6, Timoshenko 5.5e-7;
+    /// over another 1080, six tracks, 36 frequencies `-4..5` kHz and around
+    /// the pinned-pinned one, five speeds `0..100` m/s, at most 7.4e-7 of
+    /// `max_p |alpha_p|`, Timoshenko 5.4e-7),
     /// `max_evaluations = 400_000`.
     fn default() -> Self {
         HarmonicsOptions {
@@ -272,7 +277,7 @@ const COS_C: [f64; 6] = [
 /// `(sin x, cos x)` inline (the integrand's per-point trigonometry was a
 /// sixth of its cost as library calls): reduction to `|r| <= pi / 4` by
 /// two-part Cody-Waite and fdlibm's kernels; absolute error within
-/// [`tests::SIN_COS_VS_LIBRARY`] of the library's (tested).
+/// 4.5e-16 of the library's (tested: `SIN_COS_VS_LIBRARY`).
 #[inline]
 fn sin_cos(x: f64) -> (f64, f64) {
     if !(x.abs() < SIN_COS_MAX_ARG) {
