@@ -6,3 +6,4 @@ pub mod bands;
 pub mod numerics;
 pub mod poly;
 pub mod quad;
+pub mod trig;

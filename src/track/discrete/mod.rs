@@ -54,6 +54,7 @@ use crate::track::rail::RailBeam;
 
 mod bands;
 pub mod harmonics;
+mod lattice;
 mod quadrature;
 mod tail;
 mod transfer;

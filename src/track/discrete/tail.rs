@@ -4,7 +4,7 @@
 
 use num_complex::Complex64;
 
-use super::harmonics::cdiv;
+use super::lattice::cdiv;
 use super::DiscreteTrack;
 
 const ONE: Complex64 = Complex64::new(1.0, 0.0);
