@@ -415,3 +415,100 @@ fn quick_sideband_growth_cases_pass() {
 fn all_sideband_growth_cases_pass() {
     common::registry_cases_pass("growth-sidebands", false);
 }
+
+/// The growth map's sideband rows from the checked table of the harmonics
+/// against the exact harmonics, relative to the largest `|G|` of the row:
+/// the table interpolates `alpha_p` to 1e-7 of `max_p |alpha_p|`, and the
+/// exact grid carries the quadrature's own error (up to ~1e-6 of
+/// `|alpha_0|`, partition-dependent, so the two differ by about that); the
+/// rate is a smooth function of the harmonics (a few times the input
+/// error at the largest rate), hence 1e-5.
+const TABLE_ROW_TOL: f64 = 1e-5;
+
+#[test]
+fn table_rows_match_the_exact_rows_on_the_discrete_presets() {
+    use wheelrail::config::Config;
+    use wheelrail::system::System;
+    use wheelrail::track::discrete::table::TableOptions;
+    use wheelrail::wear::{DiscreteTransfer, GrowthModel};
+    // slab-discrete: M = 2, 5 x 181 frequencies (the table); ballasted-discrete:
+    // M = 12, above wheelrail::wear::growth::TABLE_MAX_SIDEBANDS (the exact
+    // harmonics, the wear law's interpolant in the force)
+    for (preset, v, n) in [
+        ("slab-discrete", 30.0, 181),
+        ("ballasted-discrete", 70.0, 13),
+    ] {
+        let step = 0.18 / (n - 1) as f64;
+        let ls: Vec<f64> = (0..n).map(|i| 0.02 + step * i as f64).collect();
+        let cfg = Config::preset(preset).unwrap();
+        let system = System::from_config(&cfg).unwrap();
+        let law = cfg.wear.law(&cfg.contact).unwrap();
+        let exact =
+            GrowthModel::new(&system, law).with_discrete_transfer(DiscreteTransfer::sidebands());
+        let tabled = GrowthModel::new(&system, law)
+            .with_discrete_transfer(DiscreteTransfer::sidebands())
+            .with_harmonics_table(Some(TableOptions::default()));
+        let t0 = std::time::Instant::now();
+        let a = exact.velocity_row(v, &ls).unwrap();
+        let t1 = std::time::Instant::now();
+        let b = tabled.velocity_row(v, &ls).unwrap();
+        let t2 = std::time::Instant::now();
+        let scale = a
+            .iter()
+            .map(|p| p.growth_rate_per_passage.abs())
+            .fold(0.0, f64::max);
+        let scale_ba = a
+            .iter()
+            .map(|p| p.growth_rate_bay_averaged.abs())
+            .fold(0.0, f64::max);
+        let mut worst = 0.0f64;
+        let mut worst_ba = 0.0f64;
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!(x.wavelength_m, y.wavelength_m);
+            // the exact sideband model gives NaN at some wavelengths of
+            // ballasted-discrete (e.g. 70 m/s, 150 mm; not of the table):
+            // the table must give NaN at the same points
+            assert_eq!(
+                x.growth_rate_per_passage.is_nan(),
+                y.growth_rate_per_passage.is_nan(),
+                "{preset} {}",
+                x.wavelength_m
+            );
+            if x.growth_rate_per_passage.is_nan() {
+                continue;
+            }
+            worst =
+                worst.max((x.growth_rate_per_passage - y.growth_rate_per_passage).abs() / scale);
+            worst_ba = worst_ba
+                .max((x.growth_rate_bay_averaged - y.growth_rate_bay_averaged).abs() / scale_ba);
+            assert!(
+                (x.force_per_roughness_n_per_m / y.force_per_roughness_n_per_m - 1.0).abs()
+                    < TABLE_ROW_TOL,
+                "{preset} {}: |D_0| {} vs {}",
+                x.wavelength_m,
+                x.force_per_roughness_n_per_m,
+                y.force_per_roughness_n_per_m
+            );
+        }
+        eprintln!(
+            "{preset} {v} m/s: rate {worst:e}, bay-averaged {worst_ba:e} of the largest; exact {:.2} s, table {:.2} s",
+            (t1 - t0).as_secs_f64(),
+            (t2 - t1).as_secs_f64()
+        );
+        assert!(worst < TABLE_ROW_TOL, "{preset}: rate {worst:e}");
+        assert!(
+            worst_ba < TABLE_ROW_TOL,
+            "{preset}: bay-averaged {worst_ba:e}"
+        );
+        // the same fastest-growing wavelength
+        let best = |r: &[wheelrail::wear::GrowthPoint]| {
+            r.iter()
+                .max_by(|p, q| {
+                    p.growth_rate_per_passage
+                        .total_cmp(&q.growth_rate_per_passage)
+                })
+                .map(|p| p.wavelength_m)
+        };
+        assert_eq!(best(&a), best(&b), "{preset}");
+    }
+}

@@ -14,6 +14,7 @@ use wheelrail::frequency::contact_resonance_hz;
 use wheelrail::output::{csv_table, ensure_dir, write_atomic};
 use wheelrail::report::plot::{render_heat_map, HeatMap, Series, Style};
 use wheelrail::system::System;
+use wheelrail::track::discrete::table::TableOptions;
 use wheelrail::wear::{DiscreteTransfer, GrowthMap, GrowthModel, GrowthPoint};
 
 use super::map::{map_grid, parse_velocity_range, parse_wavelength_range};
@@ -98,8 +99,12 @@ pub fn growth_command(
     }
     let filter = cfg.excitation.filter(&cfg.contact)?;
     let filter_name = filter.name();
+    // the sideband rows from one checked table of the harmonics per
+    // velocity (a discrete track; continuous: no effect)
     let model = with_filter(
-        GrowthModel::new(&system, law).with_discrete_transfer(discrete_transfer(&cfg)),
+        GrowthModel::new(&system, law)
+            .with_discrete_transfer(discrete_transfer(&cfg))
+            .with_harmonics_table(Some(TableOptions::default())),
         filter,
     );
     let start = Instant::now();

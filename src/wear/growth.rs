@@ -28,6 +28,16 @@
 //! `G = -H_c(k) Re{ sum_p K_{-p}(k) D_p / r^ }` ([`sideband_growth_rate`]).
 //! The bay-averaged rate stays beside it
 //! ([`GrowthPoint::growth_rate_bay_averaged`]).
+//!
+//! The fast map ([`GrowthModel::with_harmonics_table`], `wheelrail
+//! growth`): per velocity the harmonics `alpha_j(Omega + n Omega_L, V)` of
+//! all the row's sideband frequencies come from one checked
+//! [`HarmonicsTable`] (interpolated to 1e-6 of `max_j |alpha_j|`, the
+//! quadrature's own actual error) and the wear law along the bay from its
+//! checked interpolant in the force ([`KERNEL_FORCE_DEGREE`],
+//! [`KERNEL_FORCE_TOLERANCE`]); the rows agree with the exact ones to
+//! about 1e-6 of the row's largest `|G|` (tests/wear.rs). Without it every
+//! frequency is one quadrature and the rates are those of the exact model.
 
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -39,6 +49,22 @@ use crate::frequency::sidebands::{
     balance_compliance, parametric_force_samples, sideband_response_with_harmonics, Sidebands,
 };
 use crate::system::System;
+use crate::track::discrete::table::{HarmonicsTable, TableOptions};
+
+/// Fewest sideband frequencies `(2P + 1) x wavelengths` of a row for which
+/// [`GrowthModel::with_harmonics_table`] builds a table: with the default
+/// options a table took 177..681 exact evaluations on slab-discrete at
+/// 10..100 m/s (`M = 2`, 20..200 mm), so below about this count the exact
+/// harmonics are as cheap.
+pub const TABLE_MIN_FREQUENCIES: usize = 700;
+
+/// Most sidebands `P` each side for which [`GrowthModel::with_harmonics_table`]
+/// builds a table: with many sidebands the `4P + 1` harmonics over the
+/// range widened by `2 P Omega_L` need more exact evaluations than the row
+/// (measured: slab-discrete at 30 m/s, `P = 2`, 905 frequencies: the row in
+/// 0.25 s against 0.45 s exact; ballasted-discrete at 70 m/s, `P = 12`, 725
+/// frequencies: 17.8 s against 8.7 s). Above it the exact harmonics.
+pub const TABLE_MAX_SIDEBANDS: usize = 4;
 
 /// The contact filter `H_c(k)`: the wavenumber `k` (rad/m) to a
 /// dimensionless real factor (1: no filter). The filters of
@@ -146,23 +172,186 @@ pub fn sideband_growth_rate(h_c: f64, kernel: &[Complex64], sidebands: &Sideband
 /// from the parametric force `q_p` (N) at the phases `theta_i = 2 pi i / n`
 /// of one bay ([`parametric_force_samples`]).
 pub fn wear_kernel_coefficients(law: &WearLaw, k: f64, q_p: &[f64], p: usize) -> Vec<Complex64> {
-    let n = q_p.len().max(1) as f64;
-    let g: Vec<f64> = q_p.iter().map(|&q| law.linear_response(k, q)).collect();
-    let pi = p as i64;
-    (-pi..=pi)
-        .map(|j| {
-            g.iter()
-                .enumerate()
-                .map(|(i, &x)| {
-                    Complex64::from_polar(
-                        x,
-                        -(j as f64) * 2.0 * std::f64::consts::PI * i as f64 / n,
-                    )
+    wear_kernel_with(law, k, q_p, &KernelPhases::new(q_p.len(), p))
+}
+
+/// The unit phasors `(cos, sin)` of `-j 2 pi i / n`, `j = -P..P`, `i =
+/// 0..n`, of [`wear_kernel_coefficients`]: the same for every wavenumber of
+/// a velocity, computed once (`Complex64::from_polar(x, t)` is `(x cos t, x
+/// sin t)`, so the coefficients are bit-identical).
+struct KernelPhases {
+    n: usize,
+    p: usize,
+    cs: Vec<(f64, f64)>,
+}
+
+impl KernelPhases {
+    fn new(n: usize, p: usize) -> Self {
+        let nf = n.max(1) as f64;
+        let pi = p as i64;
+        let cs = (-pi..=pi)
+            .flat_map(|j| {
+                (0..n).map(move |i| {
+                    let t = -(j as f64) * 2.0 * std::f64::consts::PI * i as f64 / nf;
+                    (t.cos(), t.sin())
                 })
+            })
+            .collect();
+        KernelPhases { n, p, cs }
+    }
+}
+
+/// [`wear_kernel_coefficients`] with the phasors computed once.
+fn wear_kernel_with(law: &WearLaw, k: f64, q_p: &[f64], ph: &KernelPhases) -> Vec<Complex64> {
+    let n = q_p.len().max(1) as f64;
+    debug_assert_eq!(ph.n, q_p.len());
+    let g: Vec<f64> = q_p.iter().map(|&q| law.linear_response(k, q)).collect();
+    (0..2 * ph.p + 1)
+        .map(|jj| {
+            let row = &ph.cs[jj * ph.n..(jj + 1) * ph.n];
+            g.iter()
+                .zip(row)
+                .map(|(&x, &(c, s))| Complex64::new(x * c, x * s))
                 .sum::<Complex64>()
                 / n
         })
         .collect()
+}
+
+/// Chebyshev-Lobatto degree of the interpolant of the linearised wear law
+/// `K(k, Q)` in the force `Q` over the range of the parametric force
+/// ([`GrowthModel::with_harmonics_table`]): `K` is a smooth function of `Q`
+/// (powers `Q^(1/3)` and Bessel functions of `k a(Q)`, `a ~ Q^(1/3)`) over a
+/// range of a few percent about `Q0`, so 13 values stand for the
+/// [`WEAR_BAY_SAMPLES_PER_HARMONIC`] `(4 P_b + 1)` samples of the bay.
+pub const KERNEL_FORCE_DEGREE: usize = 12;
+
+/// Relative tolerance of that interpolant, of the largest `|K|` at its
+/// nodes, checked per wavenumber at the bay sample where the node
+/// polynomial is largest (a miss: that wavenumber takes every sample
+/// exactly). Far below the table's 1e-6: the kernel adds nothing visible.
+pub const KERNEL_FORCE_TOLERANCE: f64 = 1e-11;
+
+/// A parametric force whose range is below this share of its largest value
+/// is taken as constant (no interpolant: the nodes would nearly coincide and
+/// every sample is as cheap exactly).
+const FLAT_FORCE: f64 = 1e-9;
+
+/// The Fourier coefficients of the wear law along the bay through the
+/// interpolant in the force: `K_j = sum_n C_jn K(k, Q_n)` at the
+/// [`KERNEL_FORCE_DEGREE`] + 1 Lobatto nodes `Q_n` of the force range,
+/// `C_jn = mean_i e^{-i j theta_i} W_in`, `W` the barycentric weights of the
+/// bay samples (computed once per velocity).
+struct KernelPlan {
+    nodes: Vec<f64>,
+    /// `C_jn`, `(2P + 1) x (degree + 1)`, row-major.
+    coef: Vec<Complex64>,
+    /// The check sample and its weights.
+    test: usize,
+    test_weights: Vec<f64>,
+}
+
+impl KernelPlan {
+    /// `None` for a force range too narrow to interpolate on (then every
+    /// sample is exact).
+    fn new(q_p: &[f64], ph: &KernelPhases) -> Option<Self> {
+        let lo = q_p.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = q_p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if !(hi - lo > FLAT_FORCE * hi.abs()) || q_p.len() <= KERNEL_FORCE_DEGREE + 1 {
+            return None;
+        }
+        let d = KERNEL_FORCE_DEGREE;
+        let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo));
+        let ts: Vec<f64> = (0..=d)
+            .map(|j| -(std::f64::consts::PI * j as f64 / d as f64).cos())
+            .collect();
+        let nodes: Vec<f64> = ts
+            .iter()
+            .enumerate()
+            .map(|(j, &t)| match j {
+                0 => lo,
+                j if j == d => hi,
+                _ => mid + half * t,
+            })
+            .collect();
+        let weights = |q: f64| -> Vec<f64> {
+            let t = (q - mid) / half;
+            let mut w = vec![0.0; d + 1];
+            if let Some(j) = nodes.iter().position(|&x| x == q) {
+                w[j] = 1.0;
+                return w;
+            }
+            let mut den = 0.0;
+            for (j, &tj) in ts.iter().enumerate() {
+                if t == tj {
+                    w.iter_mut().for_each(|x| *x = 0.0);
+                    w[j] = 1.0;
+                    return w;
+                }
+                let sign = if j % 2 == 0 { 1.0 } else { -1.0 };
+                let wj = if j == 0 || j == d { 0.5 * sign } else { sign } / (t - tj);
+                w[j] = wj;
+                den += wj;
+            }
+            w.iter_mut().for_each(|x| *x /= den);
+            w
+        };
+        let n = q_p.len();
+        let rows: Vec<Vec<f64>> = q_p.iter().map(|&q| weights(q)).collect();
+        let mut coef = vec![Complex64::new(0.0, 0.0); (2 * ph.p + 1) * (d + 1)];
+        for jj in 0..2 * ph.p + 1 {
+            for (i, row) in rows.iter().enumerate() {
+                let (c, s) = ph.cs[jj * ph.n + i];
+                for (nn, &w) in row.iter().enumerate() {
+                    coef[jj * (d + 1) + nn] += Complex64::new(c * w, s * w);
+                }
+            }
+        }
+        coef.iter_mut().for_each(|c| *c /= n as f64);
+        // the sample where the node polynomial prod (t - t_j) is largest
+        let test = (0..n)
+            .max_by(|&a, &b| {
+                let f = |q: f64| {
+                    let t = (q - mid) / half;
+                    ts.iter().map(|tj| (t - tj).abs()).product::<f64>()
+                };
+                f(q_p[a]).total_cmp(&f(q_p[b]))
+            })
+            .unwrap_or(0);
+        Some(KernelPlan {
+            test_weights: rows[test].clone(),
+            nodes,
+            coef,
+            test,
+        })
+    }
+
+    /// `K_j(k)`, `j = -P..P`, m/N, through the interpolant, or from every
+    /// sample ([`wear_kernel_with`]) if the check misses
+    /// [`KERNEL_FORCE_TOLERANCE`].
+    fn kernel(&self, law: &WearLaw, k: f64, q_p: &[f64], ph: &KernelPhases) -> Vec<Complex64> {
+        let g: Vec<f64> = self
+            .nodes
+            .iter()
+            .map(|&q| law.linear_response(k, q))
+            .collect();
+        let scale = g.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        let interp: f64 = g.iter().zip(&self.test_weights).map(|(a, w)| a * w).sum();
+        let exact = law.linear_response(k, q_p[self.test]);
+        if !((interp - exact).abs() <= KERNEL_FORCE_TOLERANCE * scale) {
+            return wear_kernel_with(law, k, q_p, ph);
+        }
+        let nd = self.nodes.len();
+        (0..2 * ph.p + 1)
+            .map(|jj| {
+                self.coef[jj * nd..(jj + 1) * nd]
+                    .iter()
+                    .zip(&g)
+                    .map(|(c, &x)| c * x)
+                    .sum()
+            })
+            .collect()
+    }
 }
 
 /// One point of the growth map.
@@ -240,6 +429,7 @@ pub struct GrowthModel<'s> {
     c_f: f64,
     filter: Box<ContactFilter>,
     discrete: DiscreteTransfer,
+    table: Option<TableOptions>,
 }
 
 impl std::fmt::Debug for GrowthModel<'_> {
@@ -248,6 +438,7 @@ impl std::fmt::Debug for GrowthModel<'_> {
             .field("law", &self.law)
             .field("c_f", &self.c_f)
             .field("discrete", &self.discrete)
+            .field("table", &self.table)
             .finish()
     }
 }
@@ -274,7 +465,31 @@ impl<'s> GrowthModel<'s> {
             law,
             filter: Box::new(no_contact_filter),
             discrete: DiscreteTransfer::BayAveraged,
+            table: None,
         }
+    }
+
+    /// Sets how the sideband model takes the receptance harmonics
+    /// `alpha_j(Omega + n Omega_L, V)` of a row (no effect on a continuous
+    /// track or with [`DiscreteTransfer::BayAveraged`]): `None` (the
+    /// default), one exact quadrature per frequency; `Some(opts)`, per
+    /// velocity one checked [`HarmonicsTable`] over all the row's sideband
+    /// frequencies (docs/model.md §13, the growth rate with sidebands),
+    /// interpolated to `opts.rel_tol` of `max_p |alpha_p|`, when the row has
+    /// at least [`TABLE_MIN_FREQUENCIES`] frequencies and at most
+    /// [`TABLE_MAX_SIDEBANDS`] sidebands (else, or if the table does not
+    /// converge, the exact harmonics). With a table the bay-averaged column
+    /// takes `alpha_0` from it too. `Some` also takes the wear law along the
+    /// bay from its checked interpolant in the force
+    /// ([`KERNEL_FORCE_DEGREE`], [`KERNEL_FORCE_TOLERANCE`]).
+    pub fn with_harmonics_table(mut self, table: Option<TableOptions>) -> Self {
+        self.table = table;
+        self
+    }
+
+    /// The table options of the sideband rows (`None`: exact harmonics).
+    pub fn harmonics_table(&self) -> Option<TableOptions> {
+        self.table
     }
 
     /// Sets the contact filter `H_c(k)` (k in rad/m).
@@ -370,11 +585,36 @@ impl<'s> GrowthModel<'s> {
             }
             Some(pt) => {
                 let spacing = pt.spacing_m();
+                // the sideband rows first: with a table they give alpha_0
+                let sidebands = match self.discrete {
+                    DiscreteTransfer::BayAveraged => None,
+                    DiscreteTransfer::Sidebands {
+                        harmonics,
+                        harmonics_tolerance,
+                    } => {
+                        let (m, _) = crate::time_domain::settings::resolve_harmonics(
+                            pt,
+                            v,
+                            harmonics,
+                            harmonics_tolerance,
+                        )?;
+                        Some(self.rows_with_mean(pt, v, wavelengths, m, m)?)
+                    }
+                };
+                let a0_table = sidebands.as_ref().and_then(|(_, a0)| a0.as_ref());
                 let bay_averaged: Vec<GrowthPoint> = wavelengths
                     .iter()
-                    .map(|&l| {
+                    .enumerate()
+                    .map(|(j, &l)| {
                         let w = tp * v / l;
-                        let dq = self.discrete_force_per_roughness(w, v)?;
+                        let dq = match a0_table {
+                            Some(a0) => crate::frequency::force_per_roughness(
+                                self.system.wheel_receptance(w),
+                                a0[j],
+                                k_h,
+                            ),
+                            None => self.discrete_force_per_roughness(w, v)?,
+                        };
                         let wheel = self.system.wheel_receptance(w);
                         let k = tp / l;
                         let hf = self.filters(k);
@@ -389,32 +629,20 @@ impl<'s> GrowthModel<'s> {
                         Ok(self.point_from(v, l, dq, range))
                     })
                     .collect::<Result<_, Error>>()?;
-                match self.discrete {
-                    DiscreteTransfer::BayAveraged => Ok(bay_averaged),
-                    DiscreteTransfer::Sidebands {
-                        harmonics,
-                        harmonics_tolerance,
-                    } => {
-                        let (m, _) = crate::time_domain::settings::resolve_harmonics(
-                            pt,
-                            v,
-                            harmonics,
-                            harmonics_tolerance,
-                        )?;
-                        let rows = self.sideband_rows(pt, v, wavelengths, m, m)?;
-                        Ok(bay_averaged
-                            .into_iter()
-                            .zip(rows)
-                            .map(|(ba, (g, d0))| GrowthPoint {
-                                growth_rate_per_passage: g,
-                                force_per_roughness_n_per_m: d0.norm(),
-                                force_phase_deg: d0.arg().to_degrees(),
-                                growth_rate_bay_min: ba.growth_rate_bay_min.min(g),
-                                growth_rate_bay_max: ba.growth_rate_bay_max.max(g),
-                                ..ba
-                            })
-                            .collect())
-                    }
+                match sidebands {
+                    None => Ok(bay_averaged),
+                    Some((rows, _)) => Ok(bay_averaged
+                        .into_iter()
+                        .zip(rows)
+                        .map(|(ba, (g, d0))| GrowthPoint {
+                            growth_rate_per_passage: g,
+                            force_per_roughness_n_per_m: d0.norm(),
+                            force_phase_deg: d0.arg().to_degrees(),
+                            growth_rate_bay_min: ba.growth_rate_bay_min.min(g),
+                            growth_rate_bay_max: ba.growth_rate_bay_max.max(g),
+                            ..ba
+                        })
+                        .collect()),
                 }
             }
         }
@@ -445,17 +673,44 @@ impl<'s> GrowthModel<'s> {
         p: usize,
         m: usize,
     ) -> Result<Vec<(f64, Complex64)>, Error> {
+        self.rows_with_mean(pt, v, wavelengths, p, m)
+            .map(|(rows, _)| rows)
+    }
+
+    /// [`Self::sideband_rows`] and, if a [`HarmonicsTable`] gave the
+    /// harmonics, its `alpha_0(Omega_j, V)` (m/N) of every wavelength.
+    #[allow(clippy::type_complexity)]
+    fn rows_with_mean(
+        &self,
+        pt: &dyn crate::track::PeriodicTrack,
+        v: f64,
+        wavelengths: &[f64],
+        p: usize,
+        m: usize,
+    ) -> Result<(Vec<(f64, Complex64)>, Option<Vec<Complex64>>), Error> {
         let tp = 2.0 * std::f64::consts::PI;
-        let (responses, q_p) = self.sideband_responses(pt, v, wavelengths, p, m)?;
-        Ok(wavelengths
+        let (responses, q_p, a0) = self.responses_with_mean(pt, v, wavelengths, p, m)?;
+        let phases = KernelPhases::new(q_p.len(), p);
+        // the fast map: the law along the bay through its checked
+        // interpolant in the force; else every sample exactly
+        let plan = if self.table.is_some() {
+            KernelPlan::new(&q_p, &phases)
+        } else {
+            None
+        };
+        let rows = wavelengths
             .iter()
             .zip(&responses)
             .map(|(&l, s)| {
                 let k = tp / l;
-                let kernel = wear_kernel_coefficients(&self.law, k, &q_p, p);
+                let kernel = match &plan {
+                    Some(plan) => plan.kernel(&self.law, k, &q_p, &phases),
+                    None => wear_kernel_with(&self.law, k, &q_p, &phases),
+                };
                 (sideband_growth_rate((self.filter)(k), &kernel, s), s.at(0))
             })
-            .collect())
+            .collect();
+        Ok((rows, a0))
     }
 
     /// The sideband responses `D_p / r^` of every wavelength (m) at `v`
@@ -473,6 +728,21 @@ impl<'s> GrowthModel<'s> {
         p: usize,
         m: usize,
     ) -> Result<(Vec<Sidebands>, Vec<f64>), Error> {
+        self.responses_with_mean(pt, v, wavelengths, p, m)
+            .map(|(r, q, _)| (r, q))
+    }
+
+    /// [`Self::sideband_responses`] and, with a table, `alpha_0(Omega_j,
+    /// V)` of every wavelength from it.
+    #[allow(clippy::type_complexity)]
+    fn responses_with_mean(
+        &self,
+        pt: &dyn crate::track::PeriodicTrack,
+        v: f64,
+        wavelengths: &[f64],
+        p: usize,
+        m: usize,
+    ) -> Result<(Vec<Sidebands>, Vec<f64>, Option<Vec<Complex64>>), Error> {
         let tp = 2.0 * std::f64::consts::PI;
         let (c, d) = balance_compliance(self.system, pt, v, p, m)?;
         let q0 = self.system.contact().static_load();
@@ -490,7 +760,22 @@ impl<'s> GrowthModel<'s> {
                     .map(move |&l| tp * v / l + n as f64 * omega_l)
             })
             .collect();
-        let h = pt.receptance_harmonics_grid(&omegas, v, 2 * p)?;
+        let table = match self.table {
+            Some(opts) if omegas.len() >= TABLE_MIN_FREQUENCIES && p <= TABLE_MAX_SIDEBANDS => {
+                harmonics_table(pt, v, 2 * p, &omegas, &opts)?
+            }
+            _ => None,
+        };
+        let h = match &table {
+            Some(t) => omegas
+                .iter()
+                .map(|&w| t.evaluate(w))
+                .collect::<Result<Vec<_>, Error>>()?,
+            None => pt.receptance_harmonics_grid(&omegas, v, 2 * p)?,
+        };
+        let a0 = table
+            .as_ref()
+            .map(|_| (0..nl).map(|j| h[p * nl + j][2 * p]).collect());
         let responses = (0..nl)
             .map(|j| {
                 let k = tp / wavelengths[j];
@@ -499,7 +784,7 @@ impl<'s> GrowthModel<'s> {
                 sideband_response_with_harmonics(self.system, k * v, omega_l, &c, &hs)
             })
             .collect::<Result<_, Error>>()?;
-        Ok((responses, q_p))
+        Ok((responses, q_p, a0))
     }
 
     /// The contact filter `H_c(k)` at the wavenumber `k` (rad/m).
@@ -564,6 +849,34 @@ impl<'s> GrowthModel<'s> {
                     / total
             })
             .collect())
+    }
+}
+
+/// The [`HarmonicsTable`] of `alpha_j(Omega, V)`, `j = -m..m`, over the
+/// range of `omegas` (rad/s) at `v` (m/s) from the track's exact grid;
+/// `None` if it does not converge within its options (the caller then
+/// takes the exact harmonics).
+///
+/// # Errors
+/// Any other error of the table or of the harmonics.
+fn harmonics_table(
+    pt: &dyn crate::track::PeriodicTrack,
+    v: f64,
+    m: usize,
+    omegas: &[f64],
+    opts: &TableOptions,
+) -> Result<Option<HarmonicsTable>, Error> {
+    let lo = omegas.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = omegas.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !(hi > lo) {
+        return Ok(None);
+    }
+    match HarmonicsTable::new(lo, hi, 2 * m + 1, opts, |w| {
+        pt.receptance_harmonics_grid(w, v, m)
+    }) {
+        Ok(t) => Ok(Some(t)),
+        Err(Error::Numerical(crate::error::NumericalError::NoConvergence { .. })) => Ok(None),
+        Err(e) => Err(e),
     }
 }
 
@@ -647,6 +960,54 @@ mod tests {
             );
             assert!(kc[j].im.abs() < MEAN_ROUNDING * expect.abs());
         }
+    }
+
+    /// The interpolated kernel against every sample: the check's
+    /// tolerance of the largest `|K|` (1e-11) summed over the 68 samples'
+    /// weights of a coefficient (at most 1 in sum), with rounding.
+    const KERNEL_PLAN_TOL: f64 = 1e-10;
+
+    #[test]
+    fn kernel_plan_matches_every_sample() {
+        use crate::wear::{HertzPatch, SlipLaw, WearParams};
+        let patch = HertzPatch::from_semi_axes(6e-3, 5e-3, 70e3).unwrap();
+        let law = WearLaw::new(
+            WearParams {
+                wear_coefficient_m3_per_j: 6.8e-13,
+                friction_coefficient: 0.3,
+                creepage: 0.002,
+                slip_law: SlipLaw::FullSlip,
+            },
+            patch,
+        )
+        .unwrap();
+        // a parametric force of +-8 % with two harmonics, 68 samples, P = 2
+        let n = 68;
+        let q: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = 2.0 * std::f64::consts::PI * i as f64 / n as f64;
+                70e3 * (1.0 + 0.06 * t.cos() + 0.02 * (2.0 * t + 0.4).sin())
+            })
+            .collect();
+        let ph = KernelPhases::new(n, 2);
+        let plan = KernelPlan::new(&q, &ph).unwrap();
+        for lambda in [0.02, 0.035, 0.06, 0.1, 0.2] {
+            let k = 2.0 * std::f64::consts::PI / lambda;
+            let exact = wear_kernel_with(&law, k, &q, &ph);
+            let got = plan.kernel(&law, k, &q, &ph);
+            let scale = exact[2].norm();
+            for (a, b) in got.iter().zip(&exact) {
+                assert!(
+                    (a - b).norm() <= KERNEL_PLAN_TOL * scale,
+                    "{lambda}: {a} vs {b}"
+                );
+            }
+            // the fast path was taken (not the exact fallback): bit-equal
+            // results would hide a plan that always misses its check
+            assert_ne!(got, exact, "{lambda}");
+        }
+        // a constant force: no plan, every sample exact
+        assert!(KernelPlan::new(&vec![70e3; n], &ph).is_none());
     }
 
     #[test]

@@ -55,6 +55,7 @@ use crate::track::rail::RailBeam;
 mod bands;
 pub mod harmonics;
 mod quadrature;
+pub mod table;
 mod tail;
 mod transfer;
 
