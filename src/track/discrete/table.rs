@@ -141,7 +141,7 @@ impl TableOptions {
             });
         }
         let d = self.degree;
-        if !(3..=31).contains(&d) || d % 2 == 0 || d % 3 == 0 {
+        if !(3..=31).contains(&d) || d.is_multiple_of(2) || d.is_multiple_of(3) {
             return Err(ParameterError::Inconsistent {
                 parameter: names::DEGREE.into(),
                 reason: format!(
