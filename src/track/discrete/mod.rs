@@ -56,6 +56,7 @@ mod bands;
 pub mod harmonics;
 mod lattice;
 mod quadrature;
+pub mod table;
 mod tail;
 mod transfer;
 
