@@ -414,3 +414,21 @@ fn engines_agree_on_the_summary() {
     assert!(rel(fast.summary.q_max_n, direct.summary.q_max_n) < 1e-12);
     assert!(rel(fast.summary.q_min_n, direct.summary.q_min_n) < 1e-12);
 }
+
+/// The contact-resonance search with its scan continued along frequency
+/// returns the same bits as the scan with a fresh (exact) receptance
+/// evaluation per point, at the velocities of the study and beyond.
+#[test]
+fn continued_resonance_scan_is_the_exact_one() {
+    use wheelrail::frequency::{
+        peak_in_band, peak_in_band_exact, RESONANCE_SEARCH_MAX_HZ, RESONANCE_SEARCH_MIN_HZ,
+    };
+    let sys = System::from_config(&Config::default()).unwrap();
+    for v in [1.0, 10.0, 47.0, 84.0, 100.0, 150.0] {
+        let (lo, hi) = (RESONANCE_SEARCH_MIN_HZ, RESONANCE_SEARCH_MAX_HZ);
+        let (f, q) = peak_in_band(&sys, v, lo, hi).unwrap();
+        let (fe, qe) = peak_in_band_exact(&sys, v, lo, hi).unwrap();
+        assert_eq!(f.to_bits(), fe.to_bits(), "V = {v}: {f} vs {fe} Hz");
+        assert_eq!(q.to_bits(), qe.to_bits(), "V = {v}: {q} vs {qe} N/m");
+    }
+}

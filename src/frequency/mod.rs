@@ -200,7 +200,7 @@ fn max_force_transfer(
         }
     };
     let res =
-        crate::math::numerics::bracketed_max(&mut value, x1, x2, 400, xtol, "force-transfer peak");
+        crate::math::numerics::bracketed_max(&mut value, x1, x2, SCAN_POINTS, xtol, "force-transfer peak");
     if let Some(e) = err {
         return Err(e);
     }
@@ -215,7 +215,128 @@ fn max_force_transfer(
 /// # Errors
 /// As [`receptance_point`].
 pub fn peak_in_band(system: &System, v: f64, f1: f64, f2: f64) -> Result<(f64, f64), Error> {
-    max_force_transfer(system, f1.ln(), f2.ln(), 1e-9, f64::exp, |_| v)
+    let (x1, x2) = (f1.ln(), f2.ln());
+    if system.track().periodic().is_none() {
+        if let Some(best) = continued_scan(system, v, x1, x2) {
+            return refine_scan_peak(system, v, x1, x2, best);
+        }
+    }
+    max_force_transfer(system, x1, x2, PEAK_XTOL, f64::exp, |_| v)
+}
+
+/// [`peak_in_band`] with every point of its scan evaluated exactly (a
+/// fresh receptance evaluation per point): the reference the continued
+/// scan of [`peak_in_band`] reproduces bit for bit.
+///
+/// # Errors
+/// As [`receptance_point`].
+pub fn peak_in_band_exact(
+    system: &System,
+    v: f64,
+    f1: f64,
+    f2: f64,
+) -> Result<(f64, f64), Error> {
+    max_force_transfer(system, f1.ln(), f2.ln(), PEAK_XTOL, f64::exp, |_| v)
+}
+
+/// Points of the scan of [`max_force_transfer`] (a logarithmic grid).
+const SCAN_POINTS: usize = 400;
+/// Golden-section tolerance of the peak search, in `ln f`.
+const PEAK_XTOL: f64 = 1e-9;
+/// A scan point whose continued value lies within this (relative) of the
+/// largest continued value is re-evaluated exactly: far above the error of
+/// a continued evaluation (its roots converge to 1e-14 relative and pass
+/// the same residual check as the exact ones), so the point the exact scan
+/// would pick is always among them.
+const SCAN_CANDIDATE_REL: f64 = 1e-6;
+/// The continued and the exact value of a candidate must agree to this
+/// (relative), else the scan is repeated with exact evaluations.
+const SCAN_AGREE_REL: f64 = 1e-9;
+
+/// `|dQ/r|` exactly as [`max_force_transfer`] evaluates it (a fresh
+/// receptance evaluation), NaN on an error (kept in `err`).
+fn exact_transfer(system: &System, v: f64, x: f64, err: &mut Option<Error>) -> f64 {
+    match receptance_point(system, x.exp(), v) {
+        Ok(p) => p.force_per_roughness.norm(),
+        Err(e) => {
+            err.get_or_insert(e);
+            f64::NAN
+        }
+    }
+}
+
+/// The scan of [`max_force_transfer`] at the fixed velocity `v` (m/s) on a
+/// continuous track, its receptances continued from the previous frequency
+/// (one root solve per point instead of a companion eigenvalue problem),
+/// then the points within [`SCAN_CANDIDATE_REL`] of its largest value
+/// re-evaluated exactly: the index and the exact value of the sample the
+/// exact scan picks (its first largest). `None` (the caller scans exactly)
+/// if any evaluation fails or is not finite, or a candidate's continued
+/// value misses its exact one by more than [`SCAN_AGREE_REL`].
+fn continued_scan(system: &System, v: f64, x1: f64, x2: f64) -> Option<(usize, f64)> {
+    let mut rx = system.track().moving_receptance(v).ok()?;
+    let k_h = system.contact().linear_stiffness();
+    let h = (x2 - x1) / (SCAN_POINTS - 1) as f64;
+    let mut values = Vec::with_capacity(SCAN_POINTS);
+    for i in 0..SCAN_POINTS {
+        let f_hz = (x1 + h * i as f64).exp();
+        let omega = 2.0 * std::f64::consts::PI * f_hz;
+        let rail = rx.evaluate(omega).ok()?;
+        let value = force_per_roughness(system.wheel_receptance(omega), rail, k_h).norm();
+        if !value.is_finite() {
+            return None;
+        }
+        values.push(value);
+    }
+    let top = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mut best: Option<(usize, f64)> = None;
+    let mut err = None;
+    for (i, &approx) in values.iter().enumerate() {
+        if approx < top * (1.0 - SCAN_CANDIDATE_REL) {
+            continue;
+        }
+        let exact = exact_transfer(system, v, x1 + h * i as f64, &mut err);
+        if err.is_some() || !((approx - exact).abs() <= SCAN_AGREE_REL * exact) {
+            return None;
+        }
+        if best.is_none_or(|b| exact > b.1) {
+            best = Some((i, exact));
+        }
+    }
+    best
+}
+
+/// The golden-section refinement of [`max_force_transfer`] about the scan
+/// sample `best` (index, exact value) at the fixed velocity `v` (m/s).
+fn refine_scan_peak(
+    system: &System,
+    v: f64,
+    x1: f64,
+    x2: f64,
+    best: (usize, f64),
+) -> Result<(f64, f64), Error> {
+    let h = (x2 - x1) / (SCAN_POINTS - 1) as f64;
+    let lo = x1 + h * best.0.saturating_sub(1) as f64;
+    let hi = (x1 + h * (best.0 + 1) as f64).min(x2);
+    let mut err: Option<Error> = None;
+    let res = crate::math::numerics::golden_max(
+        |x| exact_transfer(system, v, x, &mut err),
+        lo,
+        hi,
+        PEAK_XTOL,
+        "force-transfer peak",
+    );
+    if let Some(e) = err {
+        return Err(e);
+    }
+    let (x, value) = res?;
+    let xs = x1 + h * best.0 as f64;
+    let (x, value) = if best.1 > value {
+        (xs, best.1)
+    } else {
+        (x, value)
+    };
+    Ok((x.exp(), value))
 }
 
 /// The contact resonance at velocity `v`: the peak of `|dQ/r|` between

@@ -93,6 +93,9 @@ pub fn wheel_weights(modes: &WheelsetModes, dt: f64, n: usize) -> Vec<f64> {
         *wm = 2.0 * m as f64 * dt * dt / m_tot;
     }
     let zeta = modes.damping_ratio();
+    // per mode (x = lam dt, amp, factor, z = e^x); m >= 1 adds
+    // amp Im(e^{lam m dt} dt 4 sinh^2(x/2) / x^2)
+    let mut terms = Vec::with_capacity(modes.modes().len());
     for mode in modes.modes().iter().skip(1) {
         let wn = mode.omega();
         let wd = wn * (1.0 - zeta * zeta).sqrt();
@@ -100,19 +103,25 @@ pub fn wheel_weights(modes: &WheelsetModes, dt: f64, n: usize) -> Vec<f64> {
         let lam = Complex64::new(-zeta * wn, wd);
         let x = lam * dt;
         w[0] += amp * (dt * phi2(x)).im;
-        // m >= 1: e^{lam m dt} dt 4 sinh^2(x/2) / x^2
         let sh = (x * 0.5).sinh();
         let factor = dt * 4.0 * sh * sh / (x * x);
-        let z = x.exp();
-        let mut zm = z;
-        for (m, wm) in w.iter_mut().enumerate().skip(1) {
-            if m % 64 == 0 {
+        terms.push((x, amp, factor, x.exp()));
+    }
+    // the modes of one weight together (independent recurrences; each
+    // weight adds its modes in the same order as mode by mode would)
+    let mut zm: Vec<Complex64> = terms.iter().map(|t| t.3).collect();
+    for (m, wm) in w.iter_mut().enumerate().skip(1) {
+        let refresh = m % 64 == 0;
+        let mut acc = *wm;
+        for (&(x, amp, factor, z), zm) in terms.iter().zip(zm.iter_mut()) {
+            if refresh {
                 // refresh the recurrence from the exact power
-                zm = (x * m as f64).exp();
+                *zm = (x * m as f64).exp();
             }
-            *wm += amp * (zm * factor).im;
-            zm *= z;
+            acc += amp * (*zm * factor).im;
+            *zm *= z;
         }
+        *wm = acc;
     }
     w
 }
@@ -593,6 +602,11 @@ impl TrackGreen {
         &self.weights
     }
 
+    /// The weights `w_0 .. w_{n-1}` (m/N), without a copy.
+    pub fn into_weights(self) -> Vec<f64> {
+        self.weights
+    }
+
     /// Time step, s.
     pub fn time_step(&self) -> f64 {
         self.dt
@@ -680,6 +694,76 @@ mod tests {
     /// Relative to `sum |w| |dq|`: the recursion and the direct sum differ
     /// by rounding only (a few ulp per step of the recursion).
     const RECURSION_TOL: f64 = 1e-12;
+
+    /// The weights mode by mode, as [`wheel_weights`] computed them before
+    /// it took the modes of one weight together.
+    fn wheel_weights_by_mode(modes: &WheelsetModes, dt: f64, n: usize) -> Vec<f64> {
+        let mut w = vec![0.0; n];
+        let m_tot = modes.total_mass();
+        w[0] = dt * dt / (3.0 * m_tot);
+        for (m, wm) in w.iter_mut().enumerate().skip(1) {
+            *wm = 2.0 * m as f64 * dt * dt / m_tot;
+        }
+        let zeta = modes.damping_ratio();
+        for mode in modes.modes().iter().skip(1) {
+            let wn = mode.omega();
+            let wd = wn * (1.0 - zeta * zeta).sqrt();
+            let amp = 2.0 * mode.wheel_value * mode.wheel_value / wd;
+            let x = Complex64::new(-zeta * wn, wd) * dt;
+            w[0] += amp * (dt * phi2(x)).im;
+            let sh = (x * 0.5).sinh();
+            let factor = dt * 4.0 * sh * sh / (x * x);
+            let z = x.exp();
+            let mut zm = z;
+            for (m, wm) in w.iter_mut().enumerate().skip(1) {
+                if m % 64 == 0 {
+                    zm = (x * m as f64).exp();
+                }
+                *wm += amp * (zm * factor).im;
+                zm *= z;
+            }
+        }
+        w
+    }
+
+    fn test_modes() -> WheelsetModes {
+        WheelsetModes::new(
+            1460.0,
+            vec![
+                Mode {
+                    frequency_hz: 0.0,
+                    wheel_value: 0.026,
+                },
+                Mode {
+                    frequency_hz: 77.0,
+                    wheel_value: 2.6e-3,
+                },
+                Mode {
+                    frequency_hz: 1250.0,
+                    wheel_value: 1.9e-2,
+                },
+                Mode {
+                    frequency_hz: 4500.0,
+                    wheel_value: 1.1e-3,
+                },
+            ],
+            0.01,
+        )
+    }
+
+    /// Taking the modes of one weight together changes no bit.
+    #[test]
+    fn wheel_weights_are_those_mode_by_mode() {
+        let modes = test_modes();
+        for n in [1, 2, 63, 64, 65, 1000] {
+            let a = wheel_weights(&modes, 7.4e-6, n);
+            let b = wheel_weights_by_mode(&modes, 7.4e-6, n);
+            assert_eq!(a.len(), b.len());
+            for (m, (x, y)) in a.iter().zip(&b).enumerate() {
+                assert_eq!(x.to_bits(), y.to_bits(), "n = {n}, weight {m}: {x} vs {y}");
+            }
+        }
+    }
 
     /// The recursion of [`wheel_response`] equals the direct convolution
     /// with [`wheel_weights`] relative to `sum |w| |dq|` (rounding only).

@@ -125,7 +125,8 @@ impl<'s> Solver<'s> {
                     run.steps,
                     &GreenOptions::default(),
                 )?;
-                (Arc::new(tg.weights().to_vec()), None, tg.diagnostics())
+                let diagnostics = tg.diagnostics();
+                (Arc::new(tg.into_weights()), None, diagnostics)
             }
         };
         let mut capacities = Vec::new();
