@@ -202,6 +202,157 @@ fn strided(
     Some((k0..=k1).map(value).collect())
 }
 
+/// Bins of one block of the exact band of [`TrackGreen::new`]: each block
+/// above the first is interpolated from nodes if its checks pass, else
+/// evaluated at every bin (the first block, the lowest frequencies where
+/// the moving receptance has its sharpest features, always is).
+const BAND_BLOCK: usize = 128;
+/// Node strides (bins) tried in a block, coarsest first; each halves the
+/// previous, so its nodes include those already evaluated.
+const BAND_STRIDES: [usize; 3] = [8, 4, 2];
+/// The cubic interpolant of `alpha_B` in a block must reproduce it to this,
+/// relative to `|alpha_r|` (the receptance the kernel transforms): at its
+/// direct check bins, and as predicted at every other node from the
+/// interpolant of twice the stride. Three orders below
+/// [`INTERPOLATION_TOLERANCE`], the bound of the interpolant above the
+/// band, so the kernel moves by about this relative amount at most.
+pub const BAND_TOLERANCE: f64 = 1e-9;
+/// Bins past the band that the nodes of its last block reach: `3 s` past
+/// the last interval, which ends less than `s` past the band.
+pub const BAND_NODE_REACH: usize = 4 * BAND_STRIDES[0];
+/// The error of a cubic interpolant falls 16-fold when its stride halves.
+const CUBIC_HALVING: f64 = 16.0;
+/// Safety factor on the error predicted from twice the stride.
+const BAND_SAFETY: f64 = 4.0;
+/// Direct check bins (half way between nodes) per interpolated block.
+const BAND_CHECKS: usize = 2;
+
+/// The weights at `t` of the cubic through nodes 0, 1, 2, 3.
+fn cubic_weights(t: f64) -> [f64; 4] {
+    [
+        -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0,
+        t * (t - 2.0) * (t - 3.0) / 2.0,
+        -t * (t - 1.0) * (t - 3.0) / 2.0,
+        t * (t - 1.0) * (t - 2.0) / 6.0,
+    ]
+}
+
+/// `alpha_B` at bin `k`: the value in `known`, else `eval(k)` (stored if
+/// `known` reaches bin `k`).
+fn band_value(
+    k: usize,
+    known: &mut [Option<Complex64>],
+    eval: &mut dyn FnMut(usize) -> Result<Complex64, Error>,
+) -> Result<Complex64, Error> {
+    if let Some(&Some(a)) = known.get(k) {
+        return Ok(a);
+    }
+    let a = eval(k)?;
+    if let Some(slot) = known.get_mut(k) {
+        *slot = Some(a);
+    }
+    Ok(a)
+}
+
+/// `alpha_B` (m/N) at the bins `k0 .. k1` (`k0 >= 3 s`) from the cubic
+/// through the nodes every `s` bins from `k0 - 3 s` to `k1 + 3 s`, or `None` if it
+/// misses [`BAND_TOLERANCE`]: predicted at the odd nodes from the cubic of
+/// stride `2 s` ([`CUBIC_HALVING`], [`BAND_SAFETY`]) and at
+/// [`BAND_CHECKS`] bins half way between nodes against exact values, both
+/// relative to `reference(k, alpha_B)`, `|alpha_r|` (m/N) at bin `k`.
+fn band_block(
+    k0: usize,
+    k1: usize,
+    s: usize,
+    known: &mut [Option<Complex64>],
+    eval: &mut dyn FnMut(usize) -> Result<Complex64, Error>,
+    reference: &dyn Fn(usize, Complex64) -> f64,
+) -> Result<Option<Vec<Complex64>>, Error> {
+    let n_int = (k1 - k0).div_ceil(s);
+    let mut nodes = Vec::with_capacity(n_int + 7);
+    for j in 0..=n_int + 6 {
+        nodes.push(band_value(k0 + s * j - 3 * s, known, eval)?);
+    }
+    // nodes[j] sits at bin k0 + s (j - 3); the odd nodes i = 1, 3, ..
+    // (nodes[i + 3]) against the cubic through i - 3, i - 1, i + 1, i + 3
+    let mid = cubic_weights(1.5);
+    for i in (1..=n_int).step_by(2) {
+        let p = (nodes[i] + nodes[i + 6]) * mid[0] + (nodes[i + 2] + nodes[i + 4]) * mid[1];
+        let a = nodes[i + 3];
+        let scale = reference(k0 + s * i, a);
+        if !((p - a).norm() / CUBIC_HALVING * BAND_SAFETY <= BAND_TOLERANCE * scale) {
+            return Ok(None);
+        }
+    }
+    let weights: Vec<[f64; 4]> = (0..s)
+        .map(|j| cubic_weights(1.0 + j as f64 / s as f64))
+        .collect();
+    let value = |k: usize| -> Complex64 {
+        let (i, j) = ((k - k0) / s, (k - k0) % s);
+        let l = &weights[j];
+        // nodes i - 1 ..= i + 2 (i >= 0, so i - 1 >= -1)
+        nodes[i + 2] * l[0] + nodes[i + 3] * l[1] + nodes[i + 4] * l[2] + nodes[i + 5] * l[3]
+    };
+    let mut vals: Vec<Complex64> = (k0..k1).map(value).collect();
+    for c in 0..BAND_CHECKS {
+        let k = k0 + s * ((2 * c + 1) * n_int / (2 * BAND_CHECKS)) + s / 2;
+        if k >= k1 {
+            continue;
+        }
+        let exact = band_value(k, known, eval)?;
+        if !((vals[k - k0] - exact).norm() <= BAND_TOLERANCE * reference(k, exact)) {
+            return Ok(None);
+        }
+    }
+    // the bins evaluated exactly (nodes, checks, earlier grids) keep their values
+    for (k, v) in (k0..k1).zip(vals.iter_mut()) {
+        if let Some(a) = known[k] {
+            *v = a;
+        }
+    }
+    Ok(Some(vals))
+}
+
+/// `alpha_B` at the bins `0 ..= k_u` of the exact band: block by block
+/// ([`BAND_BLOCK`]), each above the first from the coarsest node stride of
+/// [`BAND_STRIDES`] whose interpolant passes its checks ([`band_block`]),
+/// else at every bin. `known` holds the exact values so far (the nodes of
+/// the last block reach [`BAND_NODE_REACH`] bins past `k_u`); `eval(k)`
+/// evaluates bin `k`.
+fn exact_band(
+    k_u: usize,
+    known: &mut [Option<Complex64>],
+    eval: &mut dyn FnMut(usize) -> Result<Complex64, Error>,
+    reference: &dyn Fn(usize, Complex64) -> f64,
+) -> Result<Vec<Complex64>, Error> {
+    let mut out = Vec::with_capacity(k_u + 1);
+    let mut k0 = 0;
+    while k0 <= k_u {
+        let k1 = (k0 + BAND_BLOCK).min(k_u + 1);
+        let mut vals = None;
+        if k0 >= BAND_BLOCK {
+            for &s in &BAND_STRIDES {
+                if k1 - k0 >= 4 * s {
+                    vals = band_block(k0, k1, s, known, eval, reference)?;
+                    if vals.is_some() {
+                        break;
+                    }
+                }
+            }
+        }
+        match vals {
+            Some(v) => out.extend(v),
+            None => {
+                for k in k0..k1 {
+                    out.push(band_value(k, known, eval)?);
+                }
+            }
+        }
+        k0 = k1;
+    }
+    Ok(out)
+}
+
 /// The FFT length to try after `len` failed the tail check: the decay of
 /// the kernel part `out` from its largest value over `[L/4, L/2)` to its
 /// largest over the tail `[L/2, L)` (`L = len`), read as an exponential
@@ -419,8 +570,11 @@ impl TrackGreen {
         let mut fft_len = ((opts.initial_window_s / dt).ceil() as usize)
             .next_power_of_two()
             .max(4096);
-        // exact alpha_B on the uniform grid k dw, k dw <= w_u; kept across doublings
-        let mut exact: Vec<Complex64> = Vec::new();
+        // alpha_B on the uniform grid k dw, k dw <= w_u (exact or from the
+        // checked interpolant of the band), and the exact values so far,
+        // kept across doublings
+        let mut exact: Vec<Complex64>;
+        let mut known: Vec<Option<Complex64>> = Vec::new();
         let period_w = TWO_PI / dt;
         // the FFT lengths planned so far (a plan depends on the sequence)
         let mut planned: Vec<usize> = Vec::new();
@@ -436,18 +590,22 @@ impl TrackGreen {
                 .rev()
                 .nth(1)
                 .map_or(1, |&prev| fft_len / prev);
-            let mut fresh = vec![Complex64::new(0.0, 0.0); k_u + 1];
-            let mut rxu = track.moving_receptance(v)?;
+            // the exact values of the coarser grid (every `refine`-th bin)
+            let mut fresh = vec![None; k_u + 1 + BAND_NODE_REACH];
             for (k, a) in fresh.iter_mut().enumerate() {
-                if refine > 1 && k % refine == 0 && k / refine < exact.len() {
-                    *a = exact[k / refine];
-                } else {
-                    let w = k as f64 * dw;
-                    *a = rxu.evaluate(w)? - alpha_a(w);
-                    evals += 1;
+                if refine > 1 && k % refine == 0 {
+                    *a = known.get(k / refine).copied().flatten();
                 }
             }
-            exact = fresh;
+            known = fresh;
+            let mut rxu = track.moving_receptance(v)?;
+            let mut eval = |k: usize| -> Result<Complex64, Error> {
+                let w = k as f64 * dw;
+                evals += 1;
+                Ok(rxu.evaluate(w)? - alpha_a(w))
+            };
+            let reference = |k: usize, ab: Complex64| (ab + alpha_a(k as f64 * dw)).norm();
+            exact = exact_band(k_u, &mut known, &mut eval, &reference)?;
             let ab_at = |w: f64| -> Complex64 {
                 let aw = w.abs();
                 let k = (aw / dw).round() as usize;
@@ -763,6 +921,46 @@ mod tests {
                 assert_eq!(x.to_bits(), y.to_bits(), "n = {n}, weight {m}: {x} vs {y}");
             }
         }
+    }
+
+    /// The exact band from its checked interpolant: within
+    /// [`BAND_TOLERANCE`] of the function at every bin, every bin of the
+    /// blocks with a sharp peak evaluated, and far fewer evaluations than
+    /// bins where the function is smooth.
+    #[test]
+    fn exact_band_is_within_its_tolerance() {
+        let k_u = 3000;
+        // a smooth power law, and a peak 2 bins wide at bin 1500
+        let f = |k: usize| {
+            let x = k as f64;
+            let smooth = Complex64::new(1.0, 0.0) / Complex64::new(1.0, x / 1000.0).powf(1.5);
+            smooth + Complex64::new(0.0, 1e-3) / Complex64::new(1.0, (x - 1500.0) / 2.0)
+        };
+        let mut known = vec![None; k_u + 1 + BAND_NODE_REACH];
+        let mut evals = 0;
+        let mut eval = |k: usize| -> Result<Complex64, Error> {
+            evals += 1;
+            Ok(f(k))
+        };
+        let reference = |_k: usize, a: Complex64| a.norm();
+        let band = exact_band(k_u, &mut known, &mut eval, &reference).unwrap();
+        assert_eq!(band.len(), k_u + 1);
+        for (k, a) in band.iter().enumerate() {
+            let e = f(k);
+            assert!(
+                (a - e).norm() <= BAND_TOLERANCE * e.norm(),
+                "bin {k}: {a} vs {e}"
+            );
+        }
+        // the first block and the block of the peak at every bin
+        for k in (0..BAND_BLOCK).chain(1408..1536) {
+            assert!(known[k].is_some(), "bin {k} not evaluated");
+        }
+        assert!(
+            10 * evals < 6 * (k_u + 1),
+            "{evals} evaluations for {} bins",
+            k_u + 1
+        );
     }
 
     /// The recursion of [`wheel_response`] equals the direct convolution
