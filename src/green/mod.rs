@@ -313,20 +313,21 @@ fn band_block(
     Ok(Some(vals))
 }
 
-/// `alpha_B` at the bins `0 ..= k_u` of the exact band: block by block
-/// ([`BAND_BLOCK`]), each above the first from the coarsest node stride of
-/// [`BAND_STRIDES`] whose interpolant passes its checks ([`band_block`]),
-/// else at every bin. `known` holds the exact values so far (the nodes of
-/// the last block reach [`BAND_NODE_REACH`] bins past `k_u`); `eval(k)`
-/// evaluates bin `k`.
+/// `alpha_B` at the bins `k_lo ..= k_u` of the exact band (`k_lo` a
+/// multiple of [`BAND_BLOCK`]): block by block, each above the first block
+/// of the band from the coarsest node stride of [`BAND_STRIDES`] whose
+/// interpolant passes its checks ([`band_block`]), else at every bin.
+/// `known` holds the exact values so far (the nodes of a block reach
+/// [`BAND_NODE_REACH`] bins past it); `eval(k)` evaluates bin `k`.
 fn exact_band(
+    k_lo: usize,
     k_u: usize,
     known: &mut [Option<Complex64>],
     eval: &mut dyn FnMut(usize) -> Result<Complex64, Error>,
     reference: &dyn Fn(usize, Complex64) -> f64,
 ) -> Result<Vec<Complex64>, Error> {
-    let mut out = Vec::with_capacity(k_u + 1);
-    let mut k0 = 0;
+    let mut out = Vec::with_capacity((k_u + 1).saturating_sub(k_lo));
+    let mut k0 = k_lo;
     while k0 <= k_u {
         let k1 = (k0 + BAND_BLOCK).min(k_u + 1);
         let mut vals = None;
@@ -597,15 +598,43 @@ impl TrackGreen {
                     *a = known.get(k / refine).copied().flatten();
                 }
             }
-            known = fresh;
-            let mut rxu = track.moving_receptance(v)?;
-            let mut eval = |k: usize| -> Result<Complex64, Error> {
-                let w = k as f64 * dw;
-                evals += 1;
-                Ok(rxu.evaluate(w)? - alpha_a(w))
-            };
             let reference = |k: usize, ab: Complex64| (ab + alpha_a(k as f64 * dw)).norm();
-            exact = exact_band(k_u, &mut known, &mut eval, &reference)?;
+            // the band in two parts at a fixed block (the same split on any
+            // number of threads), each with its own evaluator, on two cores:
+            // the lowest quarter, mostly evaluated at every bin, and the rest
+            let half_band = |lo: usize, hi: usize, mut known: Vec<Option<Complex64>>| {
+                let mut rx = track.moving_receptance(v)?;
+                let mut n = 0usize;
+                let mut eval = |k: usize| -> Result<Complex64, Error> {
+                    let w = k as f64 * dw;
+                    n += 1;
+                    Ok(rx.evaluate(w)? - alpha_a(w))
+                };
+                let vals = exact_band(lo, hi, &mut known, &mut eval, &reference)?;
+                Ok::<_, Error>((vals, known, n))
+            };
+            let split = (k_u / BAND_BLOCK).div_ceil(4) * BAND_BLOCK;
+            if split == 0 {
+                let (vals, k, n) = half_band(0, k_u, fresh)?;
+                (exact, known) = (vals, k);
+                evals += n;
+            } else {
+                let (lower, upper) = rayon::join(
+                    || half_band(0, split - 1, fresh.clone()),
+                    || half_band(split, k_u, fresh.clone()),
+                );
+                let ((mut vals, k_low, n_low), (vals_up, k_up, n_up)) = (lower?, upper?);
+                vals.extend(vals_up);
+                exact = vals;
+                // each half's own values on its side of the split
+                known = k_low
+                    .iter()
+                    .zip(&k_up)
+                    .enumerate()
+                    .map(|(k, (a, b))| if k < split { a.or(*b) } else { b.or(*a) })
+                    .collect();
+                evals += n_low + n_up;
+            }
             let ab_at = |w: f64| -> Complex64 {
                 let aw = w.abs();
                 let k = (aw / dw).round() as usize;
@@ -943,7 +972,7 @@ mod tests {
             Ok(f(k))
         };
         let reference = |_k: usize, a: Complex64| a.norm();
-        let band = exact_band(k_u, &mut known, &mut eval, &reference).unwrap();
+        let band = exact_band(0, k_u, &mut known, &mut eval, &reference).unwrap();
         assert_eq!(band.len(), k_u + 1);
         for (k, a) in band.iter().enumerate() {
             let e = f(k);

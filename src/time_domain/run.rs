@@ -38,6 +38,9 @@ pub struct Solver<'s> {
     /// with the smallest stage that holds it (kernels and plan sized to it).
     capacities: Vec<usize>,
     stages: Mutex<Vec<Arc<Stage>>>,
+    /// The wheel kernel of the first stage if built with the track kernel
+    /// (taken when the first stage is built).
+    first_wheel: Mutex<Option<Vec<f64>>>,
     full: OnceLock<Kernels>,
     setup_time: f64,
 }
@@ -96,6 +99,18 @@ impl<'s> Solver<'s> {
     /// As [`crate::green::TrackGreen::new`].
     pub fn new(system: &'s System, run: ResolvedRun) -> Result<Self, Error> {
         let start = Instant::now();
+        let mut capacities = Vec::new();
+        if let (Some(_), Some(f)) = (run.stop_after_cycles, run.repeat_hz) {
+            let t0 = FIRST_STAGE_DECAY_FRACTION * super::settings::decay_time(system)
+                + FIRST_STAGE_CYCLES / f;
+            let mut c = ((t0 / run.dt).ceil() as usize).max(1);
+            while c < run.steps {
+                capacities.push(c);
+                c *= 2;
+            }
+        }
+        capacities.push(run.steps);
+        let mut first_wheel = None;
         let (rail, periodic, rail_diagnostics) = match run.track_harmonics {
             Some(m) => {
                 let pg = PeriodicGreen::new(
@@ -118,28 +133,26 @@ impl<'s> Solver<'s> {
                 (Arc::new(rail), Some(Arc::new(pg)), diag)
             }
             None => {
-                let tg = crate::green::TrackGreen::new(
-                    system.track(),
-                    run.velocity,
-                    run.dt,
-                    run.steps,
-                    &GreenOptions::default(),
-                )?;
+                // the first stage's wheel kernel (it does not depend on the
+                // track) beside the track kernel, on the second core
+                let (tg, wheel) = rayon::join(
+                    || {
+                        crate::green::TrackGreen::new(
+                            system.track(),
+                            run.velocity,
+                            run.dt,
+                            run.steps,
+                            &GreenOptions::default(),
+                        )
+                    },
+                    || wheel_weights(system.modes(), run.dt, capacities[0]),
+                );
+                let tg = tg?;
+                first_wheel = Some(wheel);
                 let diagnostics = tg.diagnostics();
                 (Arc::new(tg.into_weights()), None, diagnostics)
             }
         };
-        let mut capacities = Vec::new();
-        if let (Some(_), Some(f)) = (run.stop_after_cycles, run.repeat_hz) {
-            let t0 = FIRST_STAGE_DECAY_FRACTION * super::settings::decay_time(system)
-                + FIRST_STAGE_CYCLES / f;
-            let mut c = ((t0 / run.dt).ceil() as usize).max(1);
-            while c < run.steps {
-                capacities.push(c);
-                c *= 2;
-            }
-        }
-        capacities.push(run.steps);
         Ok(Solver {
             system,
             run,
@@ -148,6 +161,7 @@ impl<'s> Solver<'s> {
             rail_diagnostics,
             capacities,
             stages: Mutex::new(Vec::new()),
+            first_wheel: Mutex::new(first_wheel),
             full: OnceLock::new(),
             setup_time: start.elapsed().as_secs_f64(),
         })
@@ -183,7 +197,16 @@ impl<'s> Solver<'s> {
         while stages.len() <= k {
             let start = Instant::now();
             let capacity = self.capacities[stages.len()];
-            let wheel = wheel_weights(self.system.modes(), self.run.dt, capacity);
+            let prebuilt = if stages.is_empty() {
+                self.first_wheel
+                    .lock()
+                    .unwrap_or_else(|p| p.into_inner())
+                    .take()
+            } else {
+                None
+            };
+            let wheel = prebuilt
+                .unwrap_or_else(|| wheel_weights(self.system.modes(), self.run.dt, capacity));
             let combined: Vec<f64> = wheel
                 .iter()
                 .zip(self.rail.iter())
@@ -232,15 +255,17 @@ impl<'s> Solver<'s> {
     fn march_excitation(&self, excitation: &dyn Excitation) -> Result<Marched, Error> {
         let started = Instant::now();
         let r = &self.run;
-        let n = r.steps;
-        // sampled per stage (each sample depends on its index only)
-        let mut roughness = vec![0.0; n];
+        // sampled per stage (each sample depends on its index only); the
+        // arrays hold the first stage and grow with the later ones (a run
+        // stopped at its steady state never clears the longest run's steps)
+        let first = self.capacities[0];
+        let mut roughness = vec![0.0; first];
         // what the march sees: the roughness less the quasi-static periodic
         // deflection's variation under Q0 (periodic track)
-        let mut drive = vec![0.0; n];
+        let mut drive = vec![0.0; first];
         let mut sampled = 0;
-        let mut q = vec![0.0; n];
-        let mut delta = vec![0.0; n];
+        let mut q = vec![0.0; first];
+        let mut delta = vec![0.0; first];
         let mc = MarchContact::about_static_load(self.system.contact());
         let start = Instant::now();
         let mut stage_time = 0.0;
@@ -249,6 +274,11 @@ impl<'s> Solver<'s> {
             let stage = self.stage(k)?;
             stage_time += stage.build_time;
             let cap = stage.capacity;
+            for a in [&mut roughness, &mut drive, &mut q, &mut delta] {
+                if a.len() < cap {
+                    a.resize(cap, 0.0);
+                }
+            }
             if cap > sampled {
                 excitation.sample(r.velocity, r.dt, &mut roughness[..cap]);
                 match &self.periodic {
