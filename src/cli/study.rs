@@ -11,7 +11,7 @@ use wheelrail::report::write_report;
 use wheelrail::study::{fig2_csv, headline, Companions, PointKey, Shard, SweepPoint};
 use wheelrail::system::System;
 use wheelrail::time_domain::RunSettings;
-use wheelrail::validation::{study_small_runs, validate_precomputed, Precomputed};
+use wheelrail::validation::{study_small_runs, validate_early, validate_precomputed, Precomputed};
 
 use super::merge::{write_job, Job};
 use super::sweep::{
@@ -65,17 +65,25 @@ pub fn study_command(cfg: &Config, out: &Path, shard: Option<Shard>) -> anyhow::
     // the Fig. 2 run are computed by the sweep's jobs, on their solvers
     let companions = Companions::new(study_small_runs(&system)?, true);
     let keys: Vec<PointKey> = velocities.iter().map(|&v| PointKey::velocity(v)).collect();
-    let sweep: SweepOutcome = stored_points_with(
-        &system,
-        cfg,
-        &base,
-        &keys,
-        Some(&points),
-        &[],
-        "velocities",
-        Some(&companions),
-    )?
-    .into();
+    // the validation cases that read neither the sweep nor its runs run
+    // beside it (their jobs fill the cores the sweep's last points leave)
+    let (sweep, early) = rayon::join(
+        || {
+            stored_points_with(
+                &system,
+                cfg,
+                &base,
+                &keys,
+                Some(&points),
+                &[],
+                "velocities",
+                Some(&companions),
+            )
+        },
+        || validate_early(cfg, system.clone(), false),
+    );
+    let sweep: SweepOutcome = sweep?.into();
+    let early = early?;
     let found = companions.take();
     write_sweep_outputs(out, cfg, &system, &sweep)?;
     let pts: Vec<&SweepPoint> = sweep.points.iter().collect();
@@ -96,7 +104,8 @@ pub fn study_command(cfg: &Config, out: &Path, shard: Option<Shard>) -> anyhow::
             sweep: (sweep.points.clone(), sweep.failures.clone()),
             small: found.small,
             largest: found.largest,
-            system: Some(system.clone()),
+            system: None,
+            early: Some(early),
         },
     )?;
     let figs = write_report(&out.join("validation"), &val, &ctx)?;

@@ -377,18 +377,53 @@ pub fn compare(
 /// unknown evaluator; failures of individual runs are kept and make their
 /// cases fail.
 pub fn run_cases(ctx: &mut Context, cases: &[Case]) -> Result<Vec<CaseResult>, Error> {
+    run_cases_with(ctx, cases, cases.iter().map(|_| None).collect())
+}
+
+/// [`run_cases`] with the results of the cases `done` already holds (by
+/// index into `cases`, [`validate_early`]) kept, not evaluated again.
+fn run_cases_with(
+    ctx: &mut Context,
+    cases: &[Case],
+    done: Vec<Option<CaseResult>>,
+) -> Result<Vec<CaseResult>, Error> {
     ctx.prepare_sweep()?;
     let groups = ctx.run_groups(cases)?;
     let mut later = Vec::new();
     let mut now = Vec::new();
     for (i, c) in cases.iter().enumerate() {
-        if (evaluator(&c.spec.evaluator)?.runs)(&c.spec).is_empty() {
-            now.push(i);
-        } else {
+        let reads_runs = !(evaluator(&c.spec.evaluator)?.runs)(&c.spec).is_empty();
+        if done.get(i).is_some_and(Option::is_some) {
+            continue;
+        }
+        if reads_runs {
             later.push(i);
+        } else {
+            now.push(i);
         }
     }
+    let finished = |mut results: Vec<(usize, CaseResult)>| -> Vec<CaseResult> {
+        results.extend(
+            done.into_iter()
+                .enumerate()
+                .filter_map(|(i, r)| r.map(|r| (i, r))),
+        );
+        results.sort_by_key(|(i, _)| *i);
+        results.into_iter().map(|(_, r)| r).collect()
+    };
     let base = baselines().unwrap_or_default();
+    if groups.is_empty() {
+        // every run the cases read is given (a study's sweep computed them):
+        // one parallel pass over the cases left, no barrier between the kinds
+        let shared: &Context = ctx;
+        let mut left = now;
+        left.extend(later);
+        let results: Vec<(usize, CaseResult)> = left
+            .par_iter()
+            .map(|&i| (i, evaluate_case(shared, &cases[i], &base)))
+            .collect();
+        return Ok(finished(results));
+    }
     let settings = RunSettings::from_config(&ctx.config);
     let shared: &Context = ctx;
     let (runs, mut results): (Vec<GroupRuns>, Vec<(usize, CaseResult)>) = rayon::join(
@@ -416,12 +451,123 @@ pub fn run_cases(ctx: &mut Context, cases: &[Case]) -> Result<Vec<CaseResult>, E
             .par_iter()
             .map(|&i| (i, evaluate_case(shared, &cases[i], &base))),
     );
-    results.sort_by_key(|(i, _)| *i);
-    Ok(results.into_iter().map(|(_, r)| r).collect())
+    Ok(finished(results))
+}
+
+/// The part of a study's validation that reads neither the sweep nor its
+/// runs, evaluated while the sweep runs ([`validate_early`]); its context
+/// and results go on to the rest ([`Precomputed::early`]).
+pub struct EarlyValidation {
+    ctx: Context,
+    cases: Vec<Case>,
+    done: Vec<Option<CaseResult>>,
+    wall_time_s: f64,
+}
+
+/// The evaluators a study runs beside its sweep ([`validate_early`]): they
+/// read the system and the configuration only, neither the sweep, its
+/// headline and points, nor any run of it (a test checks their source).
+/// Any other evaluator runs after the sweep, as before.
+pub const BESIDE_THE_SWEEP: &[&str] = &[
+    "ballasted_continuity",
+    "contact_stiffness",
+    "discrete_harmonics_v0_limit",
+    "discrete_pinned_pinned_euler_bernoulli",
+    "discrete_pinned_pinned_timoshenko",
+    "discrete_reciprocity",
+    "discrete_vs_finite_element",
+    "fast_vs_direct",
+    "free_rail_green_function",
+    "green_static_limit",
+    "green_transform",
+    "mean_force",
+    "moving_load_time_domain",
+    "residues_vs_quadrature",
+    "slab_cut_on",
+    "slab_stationary_closed_form",
+    "time_step_order",
+    "timoshenko_convergence",
+    "track_conjugate_symmetry",
+    "track_passivity",
+    "wheelset_fe_vs_tmm",
+    "wheelset_mass",
+    "wheelset_mode",
+    "winkler_critical_speed",
+    "winkler_moving_load",
+    "winkler_receptance_closed_form",
+    "winkler_static_deflection",
+    "zero_roughness",
+];
+
+/// True for the error of a case that asked for the sweep before it was
+/// given (the helpers of `cases` that read its headline and points fail
+/// with it on an empty sweep): a second guard beside [`BESIDE_THE_SWEEP`].
+fn needs_the_sweep(e: &Error) -> bool {
+    matches!(
+        e,
+        Error::Numerical(crate::error::NumericalError::CheckFailed {
+            what: "validation context",
+            ..
+        })
+    )
+}
+
+/// Evaluates, on `system` (of `config`) without a sweep, the cases of a
+/// study's validation whose evaluator is one of [`BESIDE_THE_SWEEP`] and
+/// declares no small-amplitude run, so that they can run beside the sweep;
+/// the others are left to [`validate_precomputed`] (given as
+/// [`Precomputed::early`]).
+///
+/// # Errors
+/// [`Error`] if the registry is broken.
+pub fn validate_early(
+    config: &Config,
+    system: System,
+    quick: bool,
+) -> Result<EarlyValidation, Error> {
+    let start = Instant::now();
+    let cases = study_cases(quick)?;
+    let ctx = Context::with_system(config, system, quick);
+    let mut candidates = Vec::new();
+    for (i, c) in cases.iter().enumerate() {
+        if (evaluator(&c.spec.evaluator)?.runs)(&c.spec).is_empty()
+            && BESIDE_THE_SWEEP.contains(&c.spec.evaluator.as_str())
+        {
+            candidates.push(i);
+        }
+    }
+    let base = baselines().unwrap_or_default();
+    let found: Vec<(usize, Option<CaseResult>)> = candidates
+        .par_iter()
+        .map(|&i| {
+            let (measured, skipped) = measure(&ctx, &cases[i]);
+            match &measured {
+                Err(e) if needs_the_sweep(e) => (i, None),
+                _ => (i, Some(judge(&cases[i], measured, skipped, &base))),
+            }
+        })
+        .collect();
+    let mut done: Vec<Option<CaseResult>> = cases.iter().map(|_| None).collect();
+    for (i, r) in found {
+        done[i] = r;
+    }
+    Ok(EarlyValidation {
+        ctx,
+        cases,
+        done,
+        wall_time_s: start.elapsed().as_secs_f64(),
+    })
 }
 
 /// Evaluates one case and compares it with its expected value.
 fn evaluate_case(ctx: &Context, c: &Case, base: &BTreeMap<String, f64>) -> CaseResult {
+    let (measured, skipped) = measure(ctx, c);
+    judge(c, measured, skipped, base)
+}
+
+/// The measurement of one case (an error if skipped), and whether it is
+/// skipped (not applicable to this configuration).
+fn measure(ctx: &Context, c: &Case) -> (Result<Measured, Error>, bool) {
     let s = &c.spec;
     let support = Support::of(&ctx.system);
     let off_support = s.applies_to.filter(|a| *a != support);
@@ -439,6 +585,18 @@ fn evaluate_case(ctx: &Context, c: &Case, base: &BTreeMap<String, f64>) -> CaseR
     } else {
         evaluator(&s.evaluator).and_then(|e| (e.eval)(ctx, s))
     };
+    (measured, skipped)
+}
+
+/// The result of case `c` from its measurement: compared with its expected
+/// value (given, a reference value, a baseline of `base`, or computed).
+fn judge(
+    c: &Case,
+    measured: Result<Measured, Error>,
+    skipped: bool,
+    base: &BTreeMap<String, f64>,
+) -> CaseResult {
+    let s = &c.spec;
     let (got, computed_expected, detail) = match measured {
         Ok(m) => (m.got, m.expected, m.detail),
         Err(e) => (f64::NAN, None, e.to_string()),
@@ -517,6 +675,9 @@ pub struct Precomputed {
     pub largest: Option<RunResult>,
     /// The system of the configuration, if already built.
     pub system: Option<System>,
+    /// The cases evaluated beside the sweep ([`validate_early`], with the
+    /// same `quick`); its system is used, `system` is then ignored.
+    pub early: Option<EarlyValidation>,
 }
 
 /// The cases the validation of a study runs: every case (or the quick
@@ -567,6 +728,7 @@ pub fn validate(
                 small: Vec::new(),
                 largest: None,
                 system: None,
+                early: None,
             },
         ),
         None => {
@@ -591,10 +753,17 @@ pub fn validate_precomputed(
     pre: Precomputed,
 ) -> Result<(Validation, Context), Error> {
     let start = Instant::now();
-    let cases = study_cases(quick)?;
-    let mut ctx = match pre.system {
-        Some(system) => Context::with_system(config, system, quick),
-        None => Context::new(config, quick)?,
+    let (mut ctx, cases, done, early_s) = match (pre.early, pre.system) {
+        (Some(e), _) => (e.ctx, e.cases, e.done, e.wall_time_s),
+        (None, system) => {
+            let cases = study_cases(quick)?;
+            let ctx = match system {
+                Some(system) => Context::with_system(config, system, quick),
+                None => Context::new(config, quick)?,
+            };
+            let done = cases.iter().map(|_| None).collect();
+            (ctx, cases, done, 0.0)
+        }
     };
     let (p, f) = pre.sweep;
     ctx.set_sweep(p, f);
@@ -605,17 +774,37 @@ pub fn validate_precomputed(
     ctx.critical_run = pre
         .largest
         .filter(|r| Some(r.summary.velocity_m_per_s) == critical);
-    finish(start, ctx, &cases, quick)
+    finish_with(start, ctx, &cases, quick, done, early_s)
 }
 
 /// Runs `cases` on `ctx` and counts the results.
 fn finish(
     start: Instant,
-    mut ctx: Context,
+    ctx: Context,
     cases: &[Case],
     quick: bool,
 ) -> Result<(Validation, Context), Error> {
-    let results = run_cases(&mut ctx, cases)?;
+    finish_with(
+        start,
+        ctx,
+        cases,
+        quick,
+        cases.iter().map(|_| None).collect(),
+        0.0,
+    )
+}
+
+/// [`finish`] with the results `done` already holds kept (computed in
+/// `early_s` seconds of wall time beside the sweep, counted in the total).
+fn finish_with(
+    start: Instant,
+    mut ctx: Context,
+    cases: &[Case],
+    quick: bool,
+    done: Vec<Option<CaseResult>>,
+    early_s: f64,
+) -> Result<(Validation, Context), Error> {
+    let results = run_cases_with(&mut ctx, cases, done)?;
     let failed = results.iter().filter(|r| !r.pass).count();
     Ok((
         Validation {
@@ -623,7 +812,7 @@ fn finish(
             failed,
             cases: results,
             quick,
-            wall_time_s: start.elapsed().as_secs_f64(),
+            wall_time_s: early_s + start.elapsed().as_secs_f64(),
         },
         ctx,
     ))
@@ -642,6 +831,73 @@ pub fn rebaseline_values(v: &Validation) -> BTreeMap<String, f64> {
 mod tests {
     use super::registry::registry_from;
     use super::*;
+
+    /// The sources of the evaluators.
+    const CASE_SOURCES: &[&str] = &[
+        include_str!("cases.rs"),
+        include_str!("cases/excitation.rs"),
+        include_str!("cases/finite_track.rs"),
+        include_str!("cases/periodic.rs"),
+        include_str!("cases/track.rs"),
+        include_str!("cases/wear.rs"),
+    ];
+
+    /// The body of `fn name(` in the evaluator sources (braces matched).
+    fn body_of(name: &str) -> Option<&'static str> {
+        let head = format!("fn {name}(");
+        for src in CASE_SOURCES {
+            if let Some(at) = src.find(&head) {
+                let open = at + src[at..].find('{')?;
+                let mut depth = 0usize;
+                for (i, ch) in src[open..].char_indices() {
+                    match ch {
+                        '{' => depth += 1,
+                        '}' => {
+                            depth -= 1;
+                            if depth == 0 {
+                                return Some(&src[open..=open + i]);
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// Every evaluator the study runs beside its sweep exists, declares no
+    /// small-amplitude run, and its body reads nothing of the sweep: no
+    /// sweep, headline, critical point, point of the sweep or run of it, and
+    /// it hands the context to no helper that could.
+    #[test]
+    fn cases_beside_the_sweep_read_nothing_of_it() {
+        let specs = registry().unwrap();
+        for name in BESIDE_THE_SWEEP {
+            let e = evaluator(name).unwrap();
+            for s in specs.iter().filter(|s| s.evaluator == *name) {
+                assert!((e.runs)(s).is_empty(), "{name} declares runs");
+            }
+            let body = body_of(e.name).unwrap_or_else(|| panic!("no fn {name} in the sources"));
+            for token in [
+                "sweep",
+                "headline",
+                "critical(",
+                "point_at(",
+                "small",
+                "critical_run",
+                "(ctx)",
+                "(ctx,",
+                ", ctx",
+            ] {
+                assert!(!body.contains(token), "{name} reads `{token}`:\n{body}");
+            }
+        }
+        // the guard notices a case that reads the sweep
+        assert!(body_of("paper_asymmetry_above_one")
+            .unwrap()
+            .contains("sweep"));
+    }
 
     #[test]
     fn comparisons_and_non_finite_values() {
