@@ -199,8 +199,14 @@ fn max_force_transfer(
             }
         }
     };
-    let res =
-        crate::math::numerics::bracketed_max(&mut value, x1, x2, SCAN_POINTS, xtol, "force-transfer peak");
+    let res = crate::math::numerics::bracketed_max(
+        &mut value,
+        x1,
+        x2,
+        SCAN_POINTS,
+        xtol,
+        "force-transfer peak",
+    );
     if let Some(e) = err {
         return Err(e);
     }
@@ -230,12 +236,7 @@ pub fn peak_in_band(system: &System, v: f64, f1: f64, f2: f64) -> Result<(f64, f
 ///
 /// # Errors
 /// As [`receptance_point`].
-pub fn peak_in_band_exact(
-    system: &System,
-    v: f64,
-    f1: f64,
-    f2: f64,
-) -> Result<(f64, f64), Error> {
+pub fn peak_in_band_exact(system: &System, v: f64, f1: f64, f2: f64) -> Result<(f64, f64), Error> {
     max_force_transfer(system, f1.ln(), f2.ln(), PEAK_XTOL, f64::exp, |_| v)
 }
 
