@@ -619,10 +619,15 @@ impl TrackGreen {
                 (exact, known) = (vals, k);
                 evals += n;
             } else {
-                let (lower, upper) = rayon::join(
-                    || half_band(0, split - 1, fresh.clone()),
-                    || half_band(split, k_u, fresh.clone()),
-                );
+                // the upper part on a thread of its own, the lower one here
+                let (lower, upper) = std::thread::scope(|s| {
+                    let upper = s.spawn(|| half_band(split, k_u, fresh.clone()));
+                    let lower = half_band(0, split - 1, fresh.clone());
+                    let upper = upper
+                        .join()
+                        .unwrap_or_else(|p| std::panic::resume_unwind(p));
+                    (lower, upper)
+                });
                 let ((mut vals, k_low, n_low), (vals_up, k_up, n_up)) = (lower?, upper?);
                 vals.extend(vals_up);
                 exact = vals;

@@ -134,19 +134,23 @@ impl<'s> Solver<'s> {
             }
             None => {
                 // the first stage's wheel kernel (it does not depend on the
-                // track) beside the track kernel, on the second core
-                let (tg, wheel) = rayon::join(
-                    || {
-                        crate::green::TrackGreen::new(
-                            system.track(),
-                            run.velocity,
-                            run.dt,
-                            run.steps,
-                            &GreenOptions::default(),
-                        )
-                    },
-                    || wheel_weights(system.modes(), run.dt, capacities[0]),
-                );
+                // track) beside the track kernel, on a thread of its own (not
+                // the rayon pool: the track kernel stays on this thread)
+                let first = capacities[0];
+                let (tg, wheel) = std::thread::scope(|s| {
+                    let wheel = s.spawn(|| wheel_weights(system.modes(), run.dt, first));
+                    let tg = crate::green::TrackGreen::new(
+                        system.track(),
+                        run.velocity,
+                        run.dt,
+                        run.steps,
+                        &GreenOptions::default(),
+                    );
+                    let wheel = wheel
+                        .join()
+                        .unwrap_or_else(|p| std::panic::resume_unwind(p));
+                    (tg, wheel)
+                });
                 let tg = tg?;
                 first_wheel = Some(wheel);
                 let diagnostics = tg.diagnostics();
