@@ -93,6 +93,9 @@ pub fn wheel_weights(modes: &WheelsetModes, dt: f64, n: usize) -> Vec<f64> {
         *wm = 2.0 * m as f64 * dt * dt / m_tot;
     }
     let zeta = modes.damping_ratio();
+    // per mode (x = lam dt, amp, factor, z = e^x); m >= 1 adds
+    // amp Im(e^{lam m dt} dt 4 sinh^2(x/2) / x^2)
+    let mut terms = Vec::with_capacity(modes.modes().len());
     for mode in modes.modes().iter().skip(1) {
         let wn = mode.omega();
         let wd = wn * (1.0 - zeta * zeta).sqrt();
@@ -100,19 +103,25 @@ pub fn wheel_weights(modes: &WheelsetModes, dt: f64, n: usize) -> Vec<f64> {
         let lam = Complex64::new(-zeta * wn, wd);
         let x = lam * dt;
         w[0] += amp * (dt * phi2(x)).im;
-        // m >= 1: e^{lam m dt} dt 4 sinh^2(x/2) / x^2
         let sh = (x * 0.5).sinh();
         let factor = dt * 4.0 * sh * sh / (x * x);
-        let z = x.exp();
-        let mut zm = z;
-        for (m, wm) in w.iter_mut().enumerate().skip(1) {
-            if m % 64 == 0 {
+        terms.push((x, amp, factor, x.exp()));
+    }
+    // the modes of one weight together (independent recurrences; each
+    // weight adds its modes in the same order as mode by mode would)
+    let mut zm: Vec<Complex64> = terms.iter().map(|t| t.3).collect();
+    for (m, wm) in w.iter_mut().enumerate().skip(1) {
+        let refresh = m % 64 == 0;
+        let mut acc = *wm;
+        for (&(x, amp, factor, z), zm) in terms.iter().zip(zm.iter_mut()) {
+            if refresh {
                 // refresh the recurrence from the exact power
-                zm = (x * m as f64).exp();
+                *zm = (x * m as f64).exp();
             }
-            *wm += amp * (zm * factor).im;
-            zm *= z;
+            acc += amp * (*zm * factor).im;
+            *zm *= z;
         }
+        *wm = acc;
     }
     w
 }
@@ -191,6 +200,158 @@ fn strided(
         }
     }
     Some((k0..=k1).map(value).collect())
+}
+
+/// Bins of one block of the exact band of [`TrackGreen::new`]: each block
+/// above the first is interpolated from nodes if its checks pass, else
+/// evaluated at every bin (the first block, the lowest frequencies where
+/// the moving receptance has its sharpest features, always is).
+const BAND_BLOCK: usize = 128;
+/// Node strides (bins) tried in a block, coarsest first; each halves the
+/// previous, so its nodes include those already evaluated.
+const BAND_STRIDES: [usize; 3] = [8, 4, 2];
+/// The cubic interpolant of `alpha_B` in a block must reproduce it to this,
+/// relative to `|alpha_r|` (the receptance the kernel transforms): at its
+/// direct check bins, and as predicted at every other node from the
+/// interpolant of twice the stride. Three orders below
+/// [`INTERPOLATION_TOLERANCE`], the bound of the interpolant above the
+/// band, so the kernel moves by about this relative amount at most.
+pub const BAND_TOLERANCE: f64 = 1e-9;
+/// Bins past the band that the nodes of its last block reach: `3 s` past
+/// the last interval, which ends less than `s` past the band.
+pub const BAND_NODE_REACH: usize = 4 * BAND_STRIDES[0];
+/// The error of a cubic interpolant falls 16-fold when its stride halves.
+const CUBIC_HALVING: f64 = 16.0;
+/// Safety factor on the error predicted from twice the stride.
+const BAND_SAFETY: f64 = 4.0;
+/// Direct check bins (half way between nodes) per interpolated block.
+const BAND_CHECKS: usize = 2;
+
+/// The weights at `t` of the cubic through nodes 0, 1, 2, 3.
+fn cubic_weights(t: f64) -> [f64; 4] {
+    [
+        -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0,
+        t * (t - 2.0) * (t - 3.0) / 2.0,
+        -t * (t - 1.0) * (t - 3.0) / 2.0,
+        t * (t - 1.0) * (t - 2.0) / 6.0,
+    ]
+}
+
+/// `alpha_B` at bin `k`: the value in `known`, else `eval(k)` (stored if
+/// `known` reaches bin `k`).
+fn band_value(
+    k: usize,
+    known: &mut [Option<Complex64>],
+    eval: &mut dyn FnMut(usize) -> Result<Complex64, Error>,
+) -> Result<Complex64, Error> {
+    if let Some(&Some(a)) = known.get(k) {
+        return Ok(a);
+    }
+    let a = eval(k)?;
+    if let Some(slot) = known.get_mut(k) {
+        *slot = Some(a);
+    }
+    Ok(a)
+}
+
+/// `alpha_B` (m/N) at the bins `k0 .. k1` (`k0 >= 3 s`) from the cubic
+/// through the nodes every `s` bins from `k0 - 3 s` to `k1 + 3 s`, or `None` if it
+/// misses [`BAND_TOLERANCE`]: predicted at the odd nodes from the cubic of
+/// stride `2 s` ([`CUBIC_HALVING`], [`BAND_SAFETY`]) and at
+/// [`BAND_CHECKS`] bins half way between nodes against exact values, both
+/// relative to `reference(k, alpha_B)`, `|alpha_r|` (m/N) at bin `k`.
+fn band_block(
+    k0: usize,
+    k1: usize,
+    s: usize,
+    known: &mut [Option<Complex64>],
+    eval: &mut dyn FnMut(usize) -> Result<Complex64, Error>,
+    reference: &dyn Fn(usize, Complex64) -> f64,
+) -> Result<Option<Vec<Complex64>>, Error> {
+    let n_int = (k1 - k0).div_ceil(s);
+    let mut nodes = Vec::with_capacity(n_int + 7);
+    for j in 0..=n_int + 6 {
+        nodes.push(band_value(k0 + s * j - 3 * s, known, eval)?);
+    }
+    // nodes[j] sits at bin k0 + s (j - 3); the odd nodes i = 1, 3, ..
+    // (nodes[i + 3]) against the cubic through i - 3, i - 1, i + 1, i + 3
+    let mid = cubic_weights(1.5);
+    for i in (1..=n_int).step_by(2) {
+        let p = (nodes[i] + nodes[i + 6]) * mid[0] + (nodes[i + 2] + nodes[i + 4]) * mid[1];
+        let a = nodes[i + 3];
+        let scale = reference(k0 + s * i, a);
+        if !((p - a).norm() / CUBIC_HALVING * BAND_SAFETY <= BAND_TOLERANCE * scale) {
+            return Ok(None);
+        }
+    }
+    let weights: Vec<[f64; 4]> = (0..s)
+        .map(|j| cubic_weights(1.0 + j as f64 / s as f64))
+        .collect();
+    let value = |k: usize| -> Complex64 {
+        let (i, j) = ((k - k0) / s, (k - k0) % s);
+        let l = &weights[j];
+        // nodes i - 1 ..= i + 2 (i >= 0, so i - 1 >= -1)
+        nodes[i + 2] * l[0] + nodes[i + 3] * l[1] + nodes[i + 4] * l[2] + nodes[i + 5] * l[3]
+    };
+    let mut vals: Vec<Complex64> = (k0..k1).map(value).collect();
+    for c in 0..BAND_CHECKS {
+        let k = k0 + s * ((2 * c + 1) * n_int / (2 * BAND_CHECKS)) + s / 2;
+        if k >= k1 {
+            continue;
+        }
+        let exact = band_value(k, known, eval)?;
+        if !((vals[k - k0] - exact).norm() <= BAND_TOLERANCE * reference(k, exact)) {
+            return Ok(None);
+        }
+    }
+    // the bins evaluated exactly (nodes, checks, earlier grids) keep their values
+    for (k, v) in (k0..k1).zip(vals.iter_mut()) {
+        if let Some(a) = known[k] {
+            *v = a;
+        }
+    }
+    Ok(Some(vals))
+}
+
+/// `alpha_B` at the bins `k_lo ..= k_u` of the exact band (`k_lo` a
+/// multiple of [`BAND_BLOCK`]): block by block, each above the first block
+/// of the band from the coarsest node stride of [`BAND_STRIDES`] whose
+/// interpolant passes its checks ([`band_block`]), else at every bin.
+/// `known` holds the exact values so far (the nodes of a block reach
+/// [`BAND_NODE_REACH`] bins past it); `eval(k)` evaluates bin `k`.
+fn exact_band(
+    k_lo: usize,
+    k_u: usize,
+    known: &mut [Option<Complex64>],
+    eval: &mut dyn FnMut(usize) -> Result<Complex64, Error>,
+    reference: &dyn Fn(usize, Complex64) -> f64,
+) -> Result<Vec<Complex64>, Error> {
+    let mut out = Vec::with_capacity((k_u + 1).saturating_sub(k_lo));
+    let mut k0 = k_lo;
+    while k0 <= k_u {
+        let k1 = (k0 + BAND_BLOCK).min(k_u + 1);
+        let mut vals = None;
+        if k0 >= BAND_BLOCK {
+            for &s in &BAND_STRIDES {
+                if k1 - k0 >= 4 * s {
+                    vals = band_block(k0, k1, s, known, eval, reference)?;
+                    if vals.is_some() {
+                        break;
+                    }
+                }
+            }
+        }
+        match vals {
+            Some(v) => out.extend(v),
+            None => {
+                for k in k0..k1 {
+                    out.push(band_value(k, known, eval)?);
+                }
+            }
+        }
+        k0 = k1;
+    }
+    Ok(out)
 }
 
 /// The FFT length to try after `len` failed the tail check: the decay of
@@ -410,8 +571,11 @@ impl TrackGreen {
         let mut fft_len = ((opts.initial_window_s / dt).ceil() as usize)
             .next_power_of_two()
             .max(4096);
-        // exact alpha_B on the uniform grid k dw, k dw <= w_u; kept across doublings
-        let mut exact: Vec<Complex64> = Vec::new();
+        // alpha_B on the uniform grid k dw, k dw <= w_u (exact or from the
+        // checked interpolant of the band), and the exact values so far,
+        // kept across doublings
+        let mut exact: Vec<Complex64>;
+        let mut known: Vec<Option<Complex64>> = Vec::new();
         let period_w = TWO_PI / dt;
         // the FFT lengths planned so far (a plan depends on the sequence)
         let mut planned: Vec<usize> = Vec::new();
@@ -427,18 +591,55 @@ impl TrackGreen {
                 .rev()
                 .nth(1)
                 .map_or(1, |&prev| fft_len / prev);
-            let mut fresh = vec![Complex64::new(0.0, 0.0); k_u + 1];
-            let mut rxu = track.moving_receptance(v)?;
+            // the exact values of the coarser grid (every `refine`-th bin)
+            let mut fresh = vec![None; k_u + 1 + BAND_NODE_REACH];
             for (k, a) in fresh.iter_mut().enumerate() {
-                if refine > 1 && k % refine == 0 && k / refine < exact.len() {
-                    *a = exact[k / refine];
-                } else {
-                    let w = k as f64 * dw;
-                    *a = rxu.evaluate(w)? - alpha_a(w);
-                    evals += 1;
+                if refine > 1 && k % refine == 0 {
+                    *a = known.get(k / refine).copied().flatten();
                 }
             }
-            exact = fresh;
+            let reference = |k: usize, ab: Complex64| (ab + alpha_a(k as f64 * dw)).norm();
+            // the band in two parts at a fixed block (the same split on any
+            // number of threads), each with its own evaluator, on two cores:
+            // the lowest quarter, mostly evaluated at every bin, and the rest
+            let half_band = |lo: usize, hi: usize, mut known: Vec<Option<Complex64>>| {
+                let mut rx = track.moving_receptance(v)?;
+                let mut n = 0usize;
+                let mut eval = |k: usize| -> Result<Complex64, Error> {
+                    let w = k as f64 * dw;
+                    n += 1;
+                    Ok(rx.evaluate(w)? - alpha_a(w))
+                };
+                let vals = exact_band(lo, hi, &mut known, &mut eval, &reference)?;
+                Ok::<_, Error>((vals, known, n))
+            };
+            let split = (k_u / BAND_BLOCK).div_ceil(4) * BAND_BLOCK;
+            if split == 0 {
+                let (vals, k, n) = half_band(0, k_u, fresh)?;
+                (exact, known) = (vals, k);
+                evals += n;
+            } else {
+                // the upper part on a thread of its own, the lower one here
+                let (lower, upper) = std::thread::scope(|s| {
+                    let upper = s.spawn(|| half_band(split, k_u, fresh.clone()));
+                    let lower = half_band(0, split - 1, fresh.clone());
+                    let upper = upper
+                        .join()
+                        .unwrap_or_else(|p| std::panic::resume_unwind(p));
+                    (lower, upper)
+                });
+                let ((mut vals, k_low, n_low), (vals_up, k_up, n_up)) = (lower?, upper?);
+                vals.extend(vals_up);
+                exact = vals;
+                // each half's own values on its side of the split
+                known = k_low
+                    .iter()
+                    .zip(&k_up)
+                    .enumerate()
+                    .map(|(k, (a, b))| if k < split { a.or(*b) } else { b.or(*a) })
+                    .collect();
+                evals += n_low + n_up;
+            }
             let ab_at = |w: f64| -> Complex64 {
                 let aw = w.abs();
                 let k = (aw / dw).round() as usize;
@@ -593,6 +794,11 @@ impl TrackGreen {
         &self.weights
     }
 
+    /// The weights `w_0 .. w_{n-1}` (m/N), without a copy.
+    pub fn into_weights(self) -> Vec<f64> {
+        self.weights
+    }
+
     /// Time step, s.
     pub fn time_step(&self) -> f64 {
         self.dt
@@ -680,6 +886,116 @@ mod tests {
     /// Relative to `sum |w| |dq|`: the recursion and the direct sum differ
     /// by rounding only (a few ulp per step of the recursion).
     const RECURSION_TOL: f64 = 1e-12;
+
+    /// The weights mode by mode, as [`wheel_weights`] computed them before
+    /// it took the modes of one weight together.
+    fn wheel_weights_by_mode(modes: &WheelsetModes, dt: f64, n: usize) -> Vec<f64> {
+        let mut w = vec![0.0; n];
+        let m_tot = modes.total_mass();
+        w[0] = dt * dt / (3.0 * m_tot);
+        for (m, wm) in w.iter_mut().enumerate().skip(1) {
+            *wm = 2.0 * m as f64 * dt * dt / m_tot;
+        }
+        let zeta = modes.damping_ratio();
+        for mode in modes.modes().iter().skip(1) {
+            let wn = mode.omega();
+            let wd = wn * (1.0 - zeta * zeta).sqrt();
+            let amp = 2.0 * mode.wheel_value * mode.wheel_value / wd;
+            let x = Complex64::new(-zeta * wn, wd) * dt;
+            w[0] += amp * (dt * phi2(x)).im;
+            let sh = (x * 0.5).sinh();
+            let factor = dt * 4.0 * sh * sh / (x * x);
+            let z = x.exp();
+            let mut zm = z;
+            for (m, wm) in w.iter_mut().enumerate().skip(1) {
+                if m % 64 == 0 {
+                    zm = (x * m as f64).exp();
+                }
+                *wm += amp * (zm * factor).im;
+                zm *= z;
+            }
+        }
+        w
+    }
+
+    fn test_modes() -> WheelsetModes {
+        WheelsetModes::new(
+            1460.0,
+            vec![
+                Mode {
+                    frequency_hz: 0.0,
+                    wheel_value: 0.026,
+                },
+                Mode {
+                    frequency_hz: 77.0,
+                    wheel_value: 2.6e-3,
+                },
+                Mode {
+                    frequency_hz: 1250.0,
+                    wheel_value: 1.9e-2,
+                },
+                Mode {
+                    frequency_hz: 4500.0,
+                    wheel_value: 1.1e-3,
+                },
+            ],
+            0.01,
+        )
+    }
+
+    /// Taking the modes of one weight together changes no bit.
+    #[test]
+    fn wheel_weights_are_those_mode_by_mode() {
+        let modes = test_modes();
+        for n in [1, 2, 63, 64, 65, 1000] {
+            let a = wheel_weights(&modes, 7.4e-6, n);
+            let b = wheel_weights_by_mode(&modes, 7.4e-6, n);
+            assert_eq!(a.len(), b.len());
+            for (m, (x, y)) in a.iter().zip(&b).enumerate() {
+                assert_eq!(x.to_bits(), y.to_bits(), "n = {n}, weight {m}: {x} vs {y}");
+            }
+        }
+    }
+
+    /// The exact band from its checked interpolant: within
+    /// [`BAND_TOLERANCE`] of the function at every bin, every bin of the
+    /// blocks with a sharp peak evaluated, and far fewer evaluations than
+    /// bins where the function is smooth.
+    #[test]
+    fn exact_band_is_within_its_tolerance() {
+        let k_u = 3000;
+        // a smooth power law, and a peak 2 bins wide at bin 1500
+        let f = |k: usize| {
+            let x = k as f64;
+            let smooth = Complex64::new(1.0, 0.0) / Complex64::new(1.0, x / 1000.0).powf(1.5);
+            smooth + Complex64::new(0.0, 1e-3) / Complex64::new(1.0, (x - 1500.0) / 2.0)
+        };
+        let mut known = vec![None; k_u + 1 + BAND_NODE_REACH];
+        let mut evals = 0;
+        let mut eval = |k: usize| -> Result<Complex64, Error> {
+            evals += 1;
+            Ok(f(k))
+        };
+        let reference = |_k: usize, a: Complex64| a.norm();
+        let band = exact_band(0, k_u, &mut known, &mut eval, &reference).unwrap();
+        assert_eq!(band.len(), k_u + 1);
+        for (k, a) in band.iter().enumerate() {
+            let e = f(k);
+            assert!(
+                (a - e).norm() <= BAND_TOLERANCE * e.norm(),
+                "bin {k}: {a} vs {e}"
+            );
+        }
+        // the first block and the block of the peak at every bin
+        for k in (0..BAND_BLOCK).chain(1408..1536) {
+            assert!(known[k].is_some(), "bin {k} not evaluated");
+        }
+        assert!(
+            10 * evals < 6 * (k_u + 1),
+            "{evals} evaluations for {} bins",
+            k_u + 1
+        );
+    }
 
     /// The recursion of [`wheel_response`] equals the direct convolution
     /// with [`wheel_weights`] relative to `sum |w| |dq|` (rounding only).
