@@ -18,6 +18,7 @@
 //! configuration builds these models.
 
 pub mod growth;
+mod kernel;
 pub mod law;
 pub mod pattern;
 pub mod section;

@@ -1,0 +1,236 @@
+//! The sampled track spectrum of [`super::TrackGreen`]: the strided
+//! interpolant of the alias terms and the exact band's checked block
+//! interpolant (fewer exact receptance evaluations, each block within
+//! [`BAND_TOLERANCE`] of `|alpha_r|`).
+
+use num_complex::Complex64;
+
+use crate::error::Error;
+
+/// Fewest bins between the nodes of the interpolant of the alias terms of
+/// the track spectrum (see [`TrackGreen::new`]).
+pub(super) const ALIAS_STRIDE: usize = 16;
+/// Nodes of the alias interpolant over the spectrum: the alias terms vary on
+/// the scale of `pi / dt`, i.e. of the whole spectrum, so the stride is
+/// `half / ALIAS_NODES` (at least [`ALIAS_STRIDE`]); the cubic's error is
+/// then about `(1 / ALIAS_NODES)^4`, far below [`STRIDE_TOLERANCE`].
+pub(super) const ALIAS_NODES: usize = 2048;
+/// Bins between the nodes of the interpolant of the main term in the first
+/// octave above the exact band (a power law varying on the scale of its
+/// frequency, at least `exact_up_to_hz`); the stride doubles with each
+/// octave, which keeps the cubic's relative error the same.
+pub(super) const MAIN_STRIDE: usize = 4;
+/// A strided interpolant must reproduce its function at the check bins to
+/// this (relative), else every bin is evaluated: well below the error of
+/// the high-frequency interpolant it samples ([`INTERPOLATION_TOLERANCE`],
+/// measured ~1e-9), so the stride adds no error of its own (the cubic's
+/// error is about `5 (MAIN_STRIDE dw / W)^4`, 2e-11 at 3 kHz on a 1 Hz grid).
+pub(super) const STRIDE_TOLERANCE: f64 = 1e-9;
+/// Check bins of a strided interpolant (spread over its range).
+pub(super) const STRIDE_CHECKS: usize = 24;
+
+/// `f(k)` for `k = k0 ..= k1`, from `f` at every `stride`-th bin from `k0`
+/// (two nodes past `k1`) and cubics in between (the first interval from the
+/// first four nodes); `None` if the interpolant misses [`STRIDE_TOLERANCE`]
+/// at a check bin half way between nodes, or the range is too short to gain.
+pub(super) fn strided(
+    k0: usize,
+    k1: usize,
+    stride: usize,
+    f: &dyn Fn(usize) -> Complex64,
+) -> Option<Vec<Complex64>> {
+    let intervals = (k1 - k0) / stride + 1;
+    if intervals < 4 * STRIDE_CHECKS {
+        return None;
+    }
+    let nodes: Vec<Complex64> = (0..intervals + 2).map(|i| f(k0 + stride * i)).collect();
+    let cubic = |t: f64| {
+        [
+            -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0,
+            t * (t - 2.0) * (t - 3.0) / 2.0,
+            -t * (t - 1.0) * (t - 3.0) / 2.0,
+            t * (t - 1.0) * (t - 2.0) / 6.0,
+        ]
+    };
+    // weights per offset j in an interval: interior (nodes i-1 ..= i+2 at
+    // 1 + j/stride) and first interval (nodes 0 ..= 3 at j/stride)
+    let inner: Vec<[f64; 4]> = (0..stride)
+        .map(|j| cubic(1.0 + j as f64 / stride as f64))
+        .collect();
+    let first: Vec<[f64; 4]> = (0..stride)
+        .map(|j| cubic(j as f64 / stride as f64))
+        .collect();
+    let value = |k: usize| -> Complex64 {
+        let (i, j) = ((k - k0) / stride, (k - k0) % stride);
+        let (i0, l) = if i == 0 {
+            (0, &first[j])
+        } else {
+            (i - 1, &inner[j])
+        };
+        nodes[i0] * l[0] + nodes[i0 + 1] * l[1] + nodes[i0 + 2] * l[2] + nodes[i0 + 3] * l[3]
+    };
+    let step = (k1 - k0) / STRIDE_CHECKS;
+    for c in 0..STRIDE_CHECKS {
+        let k = k0 + stride * ((c * step) / stride) + stride / 2;
+        if k > k1 {
+            break;
+        }
+        let exact = f(k);
+        if !((value(k) - exact).norm() <= STRIDE_TOLERANCE * exact.norm()) {
+            return None;
+        }
+    }
+    Some((k0..=k1).map(value).collect())
+}
+
+/// Bins of one block of the exact band of [`TrackGreen::new`]: each block
+/// above the first is interpolated from nodes if its checks pass, else
+/// evaluated at every bin (the first block, the lowest frequencies where
+/// the moving receptance has its sharpest features, always is).
+pub(super) const BAND_BLOCK: usize = 128;
+/// Node strides (bins) tried in a block, coarsest first; each halves the
+/// previous, so its nodes include those already evaluated.
+pub(super) const BAND_STRIDES: [usize; 3] = [8, 4, 2];
+/// The cubic interpolant of `alpha_B` in a block must reproduce it to this,
+/// relative to `|alpha_r|` (the receptance the kernel transforms): at its
+/// direct check bins, and as predicted at every other node from the
+/// interpolant of twice the stride. Three orders below
+/// [`INTERPOLATION_TOLERANCE`], the bound of the interpolant above the
+/// band, so the kernel moves by about this relative amount at most.
+pub const BAND_TOLERANCE: f64 = 1e-9;
+/// Bins past the band that the nodes of its last block reach: `3 s` past
+/// the last interval, which ends less than `s` past the band.
+pub const BAND_NODE_REACH: usize = 4 * BAND_STRIDES[0];
+/// The error of a cubic interpolant falls 16-fold when its stride halves.
+pub(super) const CUBIC_HALVING: f64 = 16.0;
+/// Safety factor on the error predicted from twice the stride.
+pub(super) const BAND_SAFETY: f64 = 4.0;
+/// Direct check bins (half way between nodes) per interpolated block.
+pub(super) const BAND_CHECKS: usize = 2;
+
+/// The weights at `t` of the cubic through nodes 0, 1, 2, 3.
+pub(super) fn cubic_weights(t: f64) -> [f64; 4] {
+    [
+        -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0,
+        t * (t - 2.0) * (t - 3.0) / 2.0,
+        -t * (t - 1.0) * (t - 3.0) / 2.0,
+        t * (t - 1.0) * (t - 2.0) / 6.0,
+    ]
+}
+
+/// `alpha_B` at bin `k`: the value in `known`, else `eval(k)` (stored if
+/// `known` reaches bin `k`).
+pub(super) fn band_value(
+    k: usize,
+    known: &mut [Option<Complex64>],
+    eval: &mut dyn FnMut(usize) -> Result<Complex64, Error>,
+) -> Result<Complex64, Error> {
+    if let Some(&Some(a)) = known.get(k) {
+        return Ok(a);
+    }
+    let a = eval(k)?;
+    if let Some(slot) = known.get_mut(k) {
+        *slot = Some(a);
+    }
+    Ok(a)
+}
+
+/// `alpha_B` (m/N) at the bins `k0 .. k1` (`k0 >= 3 s`) from the cubic
+/// through the nodes every `s` bins from `k0 - 3 s` to `k1 + 3 s`, or `None` if it
+/// misses [`BAND_TOLERANCE`]: predicted at the odd nodes from the cubic of
+/// stride `2 s` ([`CUBIC_HALVING`], [`BAND_SAFETY`]) and at
+/// [`BAND_CHECKS`] bins half way between nodes against exact values, both
+/// relative to `reference(k, alpha_B)`, `|alpha_r|` (m/N) at bin `k`.
+pub(super) fn band_block(
+    k0: usize,
+    k1: usize,
+    s: usize,
+    known: &mut [Option<Complex64>],
+    eval: &mut dyn FnMut(usize) -> Result<Complex64, Error>,
+    reference: &dyn Fn(usize, Complex64) -> f64,
+) -> Result<Option<Vec<Complex64>>, Error> {
+    let n_int = (k1 - k0).div_ceil(s);
+    let mut nodes = Vec::with_capacity(n_int + 7);
+    for j in 0..=n_int + 6 {
+        nodes.push(band_value(k0 + s * j - 3 * s, known, eval)?);
+    }
+    // nodes[j] sits at bin k0 + s (j - 3); the odd nodes i = 1, 3, ..
+    // (nodes[i + 3]) against the cubic through i - 3, i - 1, i + 1, i + 3
+    let mid = cubic_weights(1.5);
+    for i in (1..=n_int).step_by(2) {
+        let p = (nodes[i] + nodes[i + 6]) * mid[0] + (nodes[i + 2] + nodes[i + 4]) * mid[1];
+        let a = nodes[i + 3];
+        let scale = reference(k0 + s * i, a);
+        if !((p - a).norm() / CUBIC_HALVING * BAND_SAFETY <= BAND_TOLERANCE * scale) {
+            return Ok(None);
+        }
+    }
+    let weights: Vec<[f64; 4]> = (0..s)
+        .map(|j| cubic_weights(1.0 + j as f64 / s as f64))
+        .collect();
+    let value = |k: usize| -> Complex64 {
+        let (i, j) = ((k - k0) / s, (k - k0) % s);
+        let l = &weights[j];
+        // nodes i - 1 ..= i + 2 (i >= 0, so i - 1 >= -1)
+        nodes[i + 2] * l[0] + nodes[i + 3] * l[1] + nodes[i + 4] * l[2] + nodes[i + 5] * l[3]
+    };
+    let mut vals: Vec<Complex64> = (k0..k1).map(value).collect();
+    for c in 0..BAND_CHECKS {
+        let k = k0 + s * ((2 * c + 1) * n_int / (2 * BAND_CHECKS)) + s / 2;
+        if k >= k1 {
+            continue;
+        }
+        let exact = band_value(k, known, eval)?;
+        if !((vals[k - k0] - exact).norm() <= BAND_TOLERANCE * reference(k, exact)) {
+            return Ok(None);
+        }
+    }
+    // the bins evaluated exactly (nodes, checks, earlier grids) keep their values
+    for (k, v) in (k0..k1).zip(vals.iter_mut()) {
+        if let Some(a) = known[k] {
+            *v = a;
+        }
+    }
+    Ok(Some(vals))
+}
+
+/// `alpha_B` at the bins `k_lo ..= k_u` of the exact band (`k_lo` a
+/// multiple of [`BAND_BLOCK`]): block by block, each above the first block
+/// of the band from the coarsest node stride of [`BAND_STRIDES`] whose
+/// interpolant passes its checks ([`band_block`]), else at every bin.
+/// `known` holds the exact values so far (the nodes of a block reach
+/// [`BAND_NODE_REACH`] bins past it); `eval(k)` evaluates bin `k`.
+pub(super) fn exact_band(
+    k_lo: usize,
+    k_u: usize,
+    known: &mut [Option<Complex64>],
+    eval: &mut dyn FnMut(usize) -> Result<Complex64, Error>,
+    reference: &dyn Fn(usize, Complex64) -> f64,
+) -> Result<Vec<Complex64>, Error> {
+    let mut out = Vec::with_capacity((k_u + 1).saturating_sub(k_lo));
+    let mut k0 = k_lo;
+    while k0 <= k_u {
+        let k1 = (k0 + BAND_BLOCK).min(k_u + 1);
+        let mut vals = None;
+        if k0 >= BAND_BLOCK {
+            for &s in &BAND_STRIDES {
+                if k1 - k0 >= 4 * s {
+                    vals = band_block(k0, k1, s, known, eval, reference)?;
+                    if vals.is_some() {
+                        break;
+                    }
+                }
+            }
+        }
+        match vals {
+            Some(v) => out.extend(v),
+            None => {
+                for k in k0..k1 {
+                    out.push(band_value(k, known, eval)?);
+                }
+            }
+        }
+        k0 = k1;
+    }
+    Ok(out)
+}
