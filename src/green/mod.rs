@@ -776,28 +776,7 @@ mod tests {
     /// with [`wheel_weights`] relative to `sum |w| |dq|` (rounding only).
     #[test]
     fn wheel_response_is_the_convolution_with_the_weights() {
-        let modes = WheelsetModes::new(
-            1460.0,
-            vec![
-                Mode {
-                    frequency_hz: 0.0,
-                    wheel_value: 0.026,
-                },
-                Mode {
-                    frequency_hz: 77.0,
-                    wheel_value: 2.6e-3,
-                },
-                Mode {
-                    frequency_hz: 1250.0,
-                    wheel_value: 1.9e-2,
-                },
-                Mode {
-                    frequency_hz: 4500.0,
-                    wheel_value: 1.1e-3,
-                },
-            ],
-            0.01,
-        );
+        let modes = test_modes();
         let (dt, n, q_ref) = (7.4e-6, 3000, 7e4);
         let w = wheel_weights(&modes, dt, n);
         let q: Vec<f64> = (0..n)

@@ -701,11 +701,11 @@ mod tests {
         assert!((g - expect).abs() <= ROUNDING * g.abs(), "{g} vs {expect}");
     }
 
-    #[test]
-    fn kernel_coefficients_of_a_modulated_force() {
+    /// A full-slip law on a 6 x 5 mm patch at 70 kN (the tests' law).
+    fn full_slip_law() -> WearLaw {
         use crate::wear::{HertzPatch, SlipLaw, WearParams};
         let patch = HertzPatch::from_semi_axes(6e-3, 5e-3, 70e3).unwrap();
-        let law = WearLaw::new(
+        WearLaw::new(
             WearParams {
                 wear_coefficient_m3_per_j: 6.8e-13,
                 friction_coefficient: 0.3,
@@ -714,7 +714,12 @@ mod tests {
             },
             patch,
         )
-        .unwrap();
+        .unwrap()
+    }
+
+    #[test]
+    fn kernel_coefficients_of_a_modulated_force() {
+        let law = full_slip_law();
         let k = 2.0 * std::f64::consts::PI / 0.04;
         // a constant force: K_0 = c_F H_w, the others vanish
         let flat = vec![70e3; 64];
@@ -750,18 +755,7 @@ mod tests {
 
     #[test]
     fn kernel_plan_matches_every_sample() {
-        use crate::wear::{HertzPatch, SlipLaw, WearParams};
-        let patch = HertzPatch::from_semi_axes(6e-3, 5e-3, 70e3).unwrap();
-        let law = WearLaw::new(
-            WearParams {
-                wear_coefficient_m3_per_j: 6.8e-13,
-                friction_coefficient: 0.3,
-                creepage: 0.002,
-                slip_law: SlipLaw::FullSlip,
-            },
-            patch,
-        )
-        .unwrap();
+        let law = full_slip_law();
         // a parametric force of +-8 % with two harmonics, 68 samples, P = 2
         let n = 68;
         let q: Vec<f64> = (0..n)

@@ -510,7 +510,7 @@ fn break_points(track: &DiscreteTrack, omega: f64, v: f64, m: usize) -> Vec<f64>
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::track::discrete::{DiscreteTrackParams, SupportMass};
     use crate::track::rail::RailBeam;
@@ -529,8 +529,9 @@ mod tests {
     const HARMONICS_ACTUAL_REL: f64 = 1e-6;
 
     /// The rails and supports of `wheelrail params --preset slab-discrete`
-    /// and `--preset ballasted-discrete`, each with both rail beams.
-    fn presets() -> Vec<(&'static str, DiscreteTrack)> {
+    /// and `--preset ballasted-discrete`, each with both rail beams (also
+    /// the table's tests).
+    pub(in crate::track::discrete) fn presets() -> Vec<(&'static str, DiscreteTrack)> {
         let eb = RailBeam::euler_bernoulli(60.0, 6.4e6)
             .unwrap()
             .with_damping_time(3e-6)

@@ -582,10 +582,8 @@ fn relative_error(x: &[Complex64], y: &[Complex64]) -> f64 {
 mod tests {
     use super::*;
     use crate::track::discrete::{
-        receptance_harmonics, receptance_harmonics_grid, DiscreteTrack, DiscreteTrackParams,
-        HarmonicsOptions, SupportMass,
+        receptance_harmonics, receptance_harmonics_grid, HarmonicsOptions,
     };
-    use crate::track::rail::RailBeam;
 
     /// The quadrature's actual error against its converged value (relative
     /// to `max_p |alpha_p|`; the bound of the harmonics' own tests, 1e-6):
@@ -599,53 +597,7 @@ mod tests {
     /// degree <= 11 (relative to the largest value).
     const POLY_ROUNDING: f64 = 1e-12;
 
-    fn presets() -> Vec<(&'static str, DiscreteTrack)> {
-        let eb = RailBeam::euler_bernoulli(60.0, 6.4e6)
-            .unwrap()
-            .with_damping_time(3e-6)
-            .unwrap();
-        let ti = RailBeam::timoshenko(60.0, 6.4e6, 2.49e8, 0.24)
-            .unwrap()
-            .with_damping_time(3e-6)
-            .unwrap();
-        let slab = |rail| DiscreteTrackParams {
-            rail,
-            spacing_m: 0.65,
-            pad_stiffness_n_per_m: 9.1e7,
-            pad_damping_n_s_per_m: 43550.0,
-            support_mass: Some(SupportMass {
-                mass_kg: 585.0,
-                foundation_stiffness_n_per_m: 9.75e7,
-                foundation_damping_n_s_per_m: 65000.0,
-            }),
-        };
-        let ballasted = |rail| DiscreteTrackParams {
-            rail,
-            spacing_m: 0.6,
-            pad_stiffness_n_per_m: 2e8,
-            pad_damping_n_s_per_m: 30000.0,
-            support_mass: Some(SupportMass {
-                mass_kg: 150.0,
-                foundation_stiffness_n_per_m: 1e8,
-                foundation_damping_n_s_per_m: 80000.0,
-            }),
-        };
-        vec![
-            ("slab-discrete EB", DiscreteTrack::new(&slab(eb)).unwrap()),
-            (
-                "slab-discrete Timoshenko",
-                DiscreteTrack::new(&slab(ti)).unwrap(),
-            ),
-            (
-                "ballasted-discrete EB",
-                DiscreteTrack::new(&ballasted(eb)).unwrap(),
-            ),
-            (
-                "ballasted-discrete Timoshenko",
-                DiscreteTrack::new(&ballasted(ti)).unwrap(),
-            ),
-        ]
-    }
+    use super::super::harmonics::tests::presets;
 
     #[test]
     fn table_matches_exact_harmonics_on_the_presets() {
