@@ -45,17 +45,15 @@ use serde::Serialize;
 
 use super::law::WearLaw;
 use crate::error::{Error, ParameterError};
-use crate::frequency::sidebands::{
-    balance_compliance, parametric_force_samples, sideband_response_with_harmonics, Sidebands,
-};
+use crate::frequency::sidebands::{sideband_response_with_harmonics, Sidebands};
 use crate::system::System;
 use crate::track::discrete::table::{HarmonicsTable, TableOptions};
 
+use super::kernel::{bay_state, wear_kernel_with, KernelPhases, KernelPlan};
 pub use super::kernel::{
     sideband_growth_rate, wear_kernel_coefficients, KERNEL_FORCE_DEGREE, KERNEL_FORCE_TOLERANCE,
     WEAR_BAY_SAMPLES_PER_HARMONIC,
 };
-use super::kernel::{wear_kernel_with, KernelPhases, KernelPlan};
 
 /// Fewest sideband frequencies `(2P + 1) x wavelengths` of a row for which
 /// [`GrowthModel::with_harmonics_table`] builds a table: with the default
@@ -433,7 +431,7 @@ impl<'s> GrowthModel<'s> {
     /// at `v` (m/s) for every wavelength (m) on the periodic track `pt`,
     /// with `p` sidebands each side and `m` rail harmonics of the parametric
     /// state (docs/model.md §13): the harmonic balance and the compliance
-    /// coefficients once ([`balance_compliance`]), the parametric force on
+    /// coefficients once ([`crate::frequency::sidebands::balance_compliance`]), the parametric force on
     /// [`WEAR_BAY_SAMPLES_PER_HARMONIC`] samples per harmonic of the bay, the
     /// receptance harmonics of every `Omega + n Omega_L` in one grid
     /// ([`crate::track::PeriodicTrack::receptance_harmonics_grid`]), the
@@ -443,7 +441,7 @@ impl<'s> GrowthModel<'s> {
     /// ([`wear_kernel_coefficients`]).
     ///
     /// # Errors
-    /// As [`balance_compliance`] (loss of contact in the parametric state)
+    /// As [`crate::frequency::sidebands::balance_compliance`] (loss of contact in the parametric state)
     /// and the receptance harmonics; [`crate::NumericalError`] for a
     /// singular sideband system.
     pub fn sideband_rows(
@@ -497,7 +495,7 @@ impl<'s> GrowthModel<'s> {
     /// The sideband responses `D_p / r^` of every wavelength (m) at `v`
     /// (m/s) with `p` sidebands and `m` rail harmonics (as
     /// [`Self::sideband_rows`]), and the parametric force along the bay (N,
-    /// at the phases `2 pi i / n` of [`parametric_force_samples`]).
+    /// at the phases `2 pi i / n` of [`crate::frequency::sidebands::parametric_force_samples`]).
     ///
     /// # Errors
     /// As [`Self::sideband_rows`].
@@ -525,10 +523,7 @@ impl<'s> GrowthModel<'s> {
         m: usize,
     ) -> Result<(Vec<Sidebands>, Vec<f64>, Option<Vec<Complex64>>), Error> {
         let tp = 2.0 * std::f64::consts::PI;
-        let (c, d) = balance_compliance(self.system, pt, v, p, m)?;
-        let q0 = self.system.contact().static_load();
-        let ns = WEAR_BAY_SAMPLES_PER_HARMONIC * (2 * (d.len() / 2).max(2 * p) + 1);
-        let q_p = parametric_force_samples(&d, q0, ns);
+        let (c, q_p) = bay_state(self.system, pt, v, p, m)?;
         let omega_l = tp * v / pt.spacing_m();
         let pi = p as i64;
         let nl = wavelengths.len();

@@ -244,3 +244,26 @@ impl KernelPlan {
             .collect()
     }
 }
+
+/// The parametric state the wear law is linearised about, at `v` (m/s) on
+/// the periodic track `pt`: the compliance coefficients `c_j` (m/N) of the
+/// harmonic balance with `m` rail harmonics for `p` sidebands
+/// ([`balance_compliance`]) and the parametric force (N) on
+/// [`WEAR_BAY_SAMPLES_PER_HARMONIC`] samples per harmonic of the bay
+/// ([`parametric_force_samples`]).
+///
+/// # Errors
+/// As [`balance_compliance`].
+pub(super) fn bay_state(
+    system: &crate::system::System,
+    pt: &dyn crate::track::PeriodicTrack,
+    v: f64,
+    p: usize,
+    m: usize,
+) -> Result<(Vec<Complex64>, Vec<f64>), crate::error::Error> {
+    use crate::frequency::sidebands::{balance_compliance, parametric_force_samples};
+    let (c, d) = balance_compliance(system, pt, v, p, m)?;
+    let ns = WEAR_BAY_SAMPLES_PER_HARMONIC * (2 * (d.len() / 2).max(2 * p) + 1);
+    let q_p = parametric_force_samples(&d, system.contact().static_load(), ns);
+    Ok((c, q_p))
+}

@@ -23,11 +23,10 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 use serde::Serialize;
 
-use super::growth::{wear_kernel_coefficients, GrowthModel, WEAR_BAY_SAMPLES_PER_HARMONIC};
+use super::growth::{wear_kernel_coefficients, GrowthModel};
+use super::kernel::bay_state;
 use crate::error::{Error, NumericalError, ParameterError};
-use crate::frequency::sidebands::{
-    balance_compliance, parametric_force_samples, sideband_operator,
-};
+use crate::frequency::sidebands::sideband_operator;
 use crate::track::PeriodicTrack;
 
 /// A pattern with more than this share of its weight (`sum |r_n|^2`) on the
@@ -72,7 +71,8 @@ impl<'m, 's> PatternModel<'m, 's> {
     ///
     /// # Errors
     /// [`ParameterError`] on a continuous track, `p = 0` or a velocity not
-    /// finite and positive; as [`balance_compliance`].
+    /// finite and positive; as
+    /// [`crate::frequency::sidebands::balance_compliance`].
     pub fn new(model: &'m GrowthModel<'s>, v: f64, p: usize, m: usize) -> Result<Self, Error> {
         crate::error::positive(crate::track::VELOCITY, v, "m/s")?;
         if p == 0 {
@@ -90,10 +90,7 @@ impl<'m, 's> PatternModel<'m, 's> {
                 parameter: "track".into(),
                 reason: "patterns along the bay need a discretely supported track".into(),
             })?;
-        let (c, d) = balance_compliance(model.system(), pt, v, p, m)?;
-        let q0 = model.system().contact().static_load();
-        let ns = WEAR_BAY_SAMPLES_PER_HARMONIC * (2 * (d.len() / 2).max(2 * p) + 1);
-        let q_p = parametric_force_samples(&d, q0, ns);
+        let (c, q_p) = bay_state(model.system(), pt, v, p, m)?;
         Ok(PatternModel {
             model,
             pt,

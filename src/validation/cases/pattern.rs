@@ -13,7 +13,7 @@ use crate::wear::{GrowthModel, PatternGrowth, PatternModel};
 
 /// Sidebands each side of a pattern family: the fastest pattern's rate and
 /// wavelength on ballasted-discrete at 40..100 m/s agree with `P = 6` and
-/// 9 within 4 % and 0.5 mm (examples/bloch_growth.rs).
+/// 9 within 4.1 % and 0.5 mm (examples/bloch_growth.rs).
 const PATTERN_SIDEBANDS: usize = 4;
 /// Base wavelengths of the families scanned, 20..200 mm, m.
 const FAMILY_RANGE: (f64, f64) = (0.02, 0.2);
