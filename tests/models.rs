@@ -512,6 +512,93 @@ fn wheelset_fe_converges_at_second_order() {
     assert!((1.8..2.2).contains(&order), "observed order {order}");
 }
 
+/// The banded inertia-count bisection and the dense eigensolver solve the
+/// same FE pencil; both resolve the low modes to ~1e-12 (measured 2.4e-11
+/// at most, on the first flexible mode): a margin of 40.
+const FE_BANDED_VS_DENSE_TOL: f64 = 1e-9;
+
+/// A wheelset with a brake disc between the wheels and heavier wheels than
+/// the default: modes other than the default's.
+fn wheelset_with_disc() -> Wheelset {
+    let mut p = WheelsetParams::default();
+    for b in p.bodies.iter_mut().filter(|b| b.role == BodyRole::Wheel) {
+        b.mass_kg *= 1.3;
+    }
+    p.bodies.push(BodyParams {
+        role: BodyRole::BrakeDisc,
+        position_m: 0.5 * p.axle_length_m,
+        mass_kg: 120.0,
+        inertia_kg_m2: 5.0,
+    });
+    Wheelset::new(&p.physics()).unwrap()
+}
+
+/// The check of the modal plan (`Wheelset::modal`) uses the banded
+/// eigenvalues of the two meshes: they equal the dense extrapolation.
+#[test]
+fn wheelset_banded_fe_frequencies_equal_the_dense_ones() {
+    for ws in [
+        Wheelset::new(&WheelsetParams::default().physics()).unwrap(),
+        wheelset_with_disc(),
+    ] {
+        let f_max = ws.params().max_mode_frequency_hz;
+        let banded = ws.fe_frequencies_extrapolated(0.01, f_max).unwrap();
+        let dense: Vec<f64> = ws
+            .fe_modes_extrapolated(0.01)
+            .unwrap()
+            .iter()
+            .map(|m| m.frequency_hz)
+            .filter(|&f| f <= f_max)
+            .collect();
+        assert_eq!(banded.len(), dense.len());
+        assert!(banded.len() >= 5, "{banded:?}");
+        assert_eq!(banded[0], 0.0);
+        for (b, d) in banded.iter().zip(&dense).skip(1) {
+            assert!(rel(*b, *d) < FE_BANDED_VS_DENSE_TOL, "{b} vs {d}");
+        }
+    }
+}
+
+/// Sylvester's law of inertia: the negative pivots of `K - sigma M` count
+/// the dense eigenvalues below `sigma`, at every midpoint between two.
+#[test]
+fn wheelset_fe_inertia_counts_the_eigenvalues_below() {
+    let ws = wheelset_with_disc();
+    let pencil = ws.fe_pencil(0.02);
+    let omegas: Vec<f64> = ws
+        .fe_modes(0.02)
+        .unwrap()
+        .iter()
+        .map(|m| m.omega())
+        .collect();
+    assert_eq!(omegas.len(), pencil.len());
+    for k in 1..40 {
+        let sigma = (0.5 * (omegas[k - 1] + omegas[k])).powi(2);
+        assert_eq!(pencil.count_below(sigma), k, "sigma = {sigma:e}");
+    }
+    assert_eq!(pencil.count_below(-1.0), 0);
+}
+
+/// The modal plan's scan looks every `TMM_SCAN_STRIDE` steps and bisects
+/// over the fine grid: the same roots bit for bit; a stride wider than the
+/// gap between two modes loses both (what the FE count check catches).
+#[test]
+fn wheelset_strided_scan_finds_the_fine_scan_roots() {
+    for ws in [
+        Wheelset::new(&WheelsetParams::default().physics()).unwrap(),
+        wheelset_with_disc(),
+    ] {
+        let f_max = ws.params().max_mode_frequency_hz;
+        let fine = ws.tmm_modes(f_max).unwrap();
+        let strided = ws
+            .tmm_modes_scanned(f_max, wheelrail::wheelset::TMM_SCAN_STRIDE)
+            .unwrap();
+        assert_eq!(strided, fine);
+        let coarse = ws.tmm_modes_scanned(f_max, 20_000).unwrap();
+        assert!(coarse.len() < fine.len());
+    }
+}
+
 /// A slender axle tends to the Euler-Bernoulli free-free frequencies; the
 /// Timoshenko correction falls like (radius of gyration / length)^2.
 #[test]

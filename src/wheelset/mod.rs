@@ -21,6 +21,9 @@ use num_complex::Complex64;
 use crate::error::{Error, NumericalError, ParameterError};
 use crate::math::numerics::{brent_root, expm4, gauss_legendre, mat4_mul, Mat4, MAT4_IDENTITY};
 
+mod fe;
+pub use fe::{FePencil, BAND as FE_BAND, FE_PAIRING_MARGIN};
+
 /// Positions closer than this are taken as equal (a body at the axle
 /// centre, mirror positions), m: hand-typed positions are given to 1 um at
 /// best.
@@ -125,6 +128,13 @@ pub const FE_MAX_ELEMENT_LENGTH_M: f64 = 0.01;
 /// Frequency step of the transfer-matrix root scan, Hz. Two symmetric
 /// modes closer than this would be missed; the FE/TMM count check catches it.
 pub const TMM_SCAN_STEP_HZ: f64 = 0.5;
+
+/// Steps of [`TMM_SCAN_STEP_HZ`] between the points at which
+/// [`Wheelset::modal`] first looks for the transfer-matrix roots (8 Hz:
+/// symmetric wheelset modes lie tens of Hz apart or more; where two do fall
+/// within one interval the count check against FE sends it back to the fine
+/// scan).
+pub const TMM_SCAN_STRIDE: usize = 16;
 
 /// Relative size of the rigid-mode eigenvalue of the FE model compared with
 /// the first flexible one, above which the model is reported as broken.
@@ -259,200 +269,6 @@ impl Wheelset {
         s
     }
 
-    // ---- finite elements --------------------------------------------------
-
-    /// Symmetric modes by the Timoshenko finite-element model with elements no
-    /// longer than `max_element_length` m, ascending, the rigid translation
-    /// first (frequency 0); all modes of the half model are returned.
-    ///
-    /// # Errors
-    /// [`NumericalError`] if the mass matrix is not positive definite, the
-    /// eigensolver fails or the rigid mode is not found.
-    pub fn fe_modes(&self, max_element_length: f64) -> Result<Vec<Mode>, NumericalError> {
-        let p = &self.params;
-        let (e, g, rho, kappa) = (
-            p.young_modulus_pa,
-            p.shear_modulus_pa,
-            p.density_kg_per_m3,
-            p.shear_coefficient,
-        );
-        let (a, i2) = (self.area, self.second_moment);
-        let ei = e * i2;
-        let kga = kappa * g * a;
-        // node coordinates
-        let st = self.stations();
-        let mut nodes = vec![0.0];
-        for w in st.windows(2) {
-            let len = w[1] - w[0];
-            let n = (len / max_element_length).ceil().max(1.0) as usize;
-            for k in 1..=n {
-                nodes.push(w[0] + len * k as f64 / n as f64);
-            }
-        }
-        let nn = nodes.len();
-        // dofs: 2 per node (v, psi); the centre psi is removed (symmetry)
-        let ndof_full = 2 * nn;
-        let removed = 2 * (nn - 1) + 1;
-        let map = |d: usize| -> Option<usize> {
-            use std::cmp::Ordering;
-            match d.cmp(&removed) {
-                Ordering::Less => Some(d),
-                Ordering::Equal => None,
-                Ordering::Greater => Some(d - 1),
-            }
-        };
-        let n = ndof_full - 1;
-        let mut kmat = faer::Mat::<f64>::zeros(n, n);
-        let mut mmat = faer::Mat::<f64>::zeros(n, n);
-        let (gx, gw) = gauss_legendre(5);
-        for el in 0..nn - 1 {
-            let h = nodes[el + 1] - nodes[el];
-            let phi = 12.0 * ei / (kga * h * h);
-            let c = 1.0 / (1.0 + phi);
-            let mut ke = [[0.0; 4]; 4];
-            let mut me = [[0.0; 4]; 4];
-            for (xg, wg) in gx.iter().zip(&gw) {
-                let xi = 0.5 * (xg + 1.0);
-                let wgt = 0.5 * wg * h;
-                let (x2, x3) = (xi * xi, xi * xi * xi);
-                let nv = [
-                    c * (2.0 * x3 - 3.0 * x2 - phi * xi + 1.0 + phi),
-                    c * h * (x3 - (2.0 + 0.5 * phi) * x2 + (1.0 + 0.5 * phi) * xi),
-                    -c * (2.0 * x3 - 3.0 * x2 - phi * xi),
-                    c * h * (x3 - (1.0 - 0.5 * phi) * x2 - 0.5 * phi * xi),
-                ];
-                // d/dy = (1/h) d/dxi
-                let dnv = [
-                    c * (6.0 * x2 - 6.0 * xi - phi) / h,
-                    c * (3.0 * x2 - (4.0 + phi) * xi + 1.0 + 0.5 * phi),
-                    -c * (6.0 * x2 - 6.0 * xi - phi) / h,
-                    c * (3.0 * x2 - (2.0 - phi) * xi - 0.5 * phi),
-                ];
-                let np = [
-                    6.0 * c * (x2 - xi) / h,
-                    c * (3.0 * x2 - (4.0 + phi) * xi + 1.0 + phi),
-                    -6.0 * c * (x2 - xi) / h,
-                    c * (3.0 * x2 - (2.0 - phi) * xi),
-                ];
-                let dnp = [
-                    6.0 * c * (2.0 * xi - 1.0) / (h * h),
-                    c * (6.0 * xi - (4.0 + phi)) / h,
-                    -6.0 * c * (2.0 * xi - 1.0) / (h * h),
-                    c * (6.0 * xi - (2.0 - phi)) / h,
-                ];
-                for r in 0..4 {
-                    for s in 0..4 {
-                        let gam_r = dnv[r] - np[r];
-                        let gam_s = dnv[s] - np[s];
-                        ke[r][s] += wgt * (ei * dnp[r] * dnp[s] + kga * gam_r * gam_s);
-                        me[r][s] += wgt * (rho * a * nv[r] * nv[s] + rho * i2 * np[r] * np[s]);
-                    }
-                }
-            }
-            let dofs = [2 * el, 2 * el + 1, 2 * el + 2, 2 * el + 3];
-            for r in 0..4 {
-                let Some(gr) = map(dofs[r]) else { continue };
-                for s in 0..4 {
-                    let Some(gs) = map(dofs[s]) else { continue };
-                    kmat[(gr, gs)] += ke[r][s];
-                    mmat[(gr, gs)] += me[r][s];
-                }
-            }
-        }
-        // rigid bodies at their nodes
-        let mut wheel_dof = 0;
-        for b in &self.half_bodies {
-            let node = nodes
-                .iter()
-                .enumerate()
-                .min_by(|x, y| (x.1 - b.y).abs().total_cmp(&(y.1 - b.y).abs()))
-                .map(|(k, _)| k)
-                .unwrap_or(0);
-            if let Some(d) = map(2 * node) {
-                mmat[(d, d)] += b.mass;
-                if b.wheel {
-                    wheel_dof = d;
-                }
-            }
-            if let Some(d) = map(2 * node + 1) {
-                mmat[(d, d)] += b.inertia;
-            }
-        }
-        // K x = lambda M x  ->  (L^-1 K L^-T) u = lambda u,  x = L^-T u
-        // Shift-invert so that the low modes are computed to full relative
-        // accuracy (the plain reduction L^-1 K L^-T resolves eigenvalues only
-        // to eps * lambda_max, and lambda_max of the shear modes is ~1e17):
-        // (K + s M) = R R^T, C = R^-1 M R^-T, C y = mu y, lambda = 1/mu - s,
-        // x = R^-T y / sqrt(mu) has x^T M x = 1.
-        let shift = (2.0 * std::f64::consts::PI * FE_SHIFT_HZ).powi(2);
-        let mut a = kmat.clone();
-        for r in 0..n {
-            for s in 0..n {
-                a[(r, s)] += shift * mmat[(r, s)];
-            }
-        }
-        let llt = a
-            .llt(faer::Side::Lower)
-            .map_err(|e| NumericalError::CheckFailed {
-                what: "wheelset FE shifted stiffness matrix",
-                detail: format!("not positive definite ({e:?})"),
-            })?;
-        let l = llt.L().to_owned();
-        let mut y = mmat.clone();
-        l.solve_lower_triangular_in_place(&mut y);
-        let mut z = y.transpose().to_owned();
-        l.solve_lower_triangular_in_place(&mut z);
-        let zs = faer::Mat::<f64>::from_fn(n, n, |r, s| 0.5 * (z[(r, s)] + z[(s, r)]));
-        let evd = zs.self_adjoint_eigen(faer::Side::Lower).map_err(|e| {
-            NumericalError::NoConvergence {
-                what: "wheelset FE eigenproblem",
-                detail: format!("{e:?}"),
-            }
-        })?;
-        // mu ascending -> lambda descending: reverse
-        let mu: Vec<f64> = (0..n).rev().map(|k| evd.S()[k]).collect();
-        if mu.iter().any(|&m| !(m > 0.0)) {
-            return Err(NumericalError::CheckFailed {
-                what: "wheelset FE eigenproblem",
-                detail: "non-positive eigenvalue of the shifted-inverse problem".into(),
-            });
-        }
-        let lam: Vec<f64> = mu.iter().map(|m| 1.0 / m - shift).collect();
-        let mut x = faer::Mat::<f64>::from_fn(n, n, |r, k| evd.U()[(r, n - 1 - k)]);
-        l.transpose().solve_upper_triangular_in_place(&mut x);
-        for k in 0..n {
-            let sc = 1.0 / mu[k].sqrt();
-            for r in 0..n {
-                x[(r, k)] *= sc;
-            }
-        }
-        if lam.len() < 2 || lam[0].abs() > RIGID_MODE_TOLERANCE * lam[1].abs() {
-            return Err(NumericalError::CheckFailed {
-                what: "wheelset FE rigid translation",
-                detail: format!(
-                    "lowest eigenvalue {:e} is not ~0 (next {:e})",
-                    lam.first().copied().unwrap_or(f64::NAN),
-                    lam.get(1).copied().unwrap_or(f64::NAN)
-                ),
-            });
-        }
-        let m_total = self.total_mass();
-        let mut modes = Vec::with_capacity(n);
-        modes.push(Mode {
-            frequency_hz: 0.0,
-            wheel_value: 1.0 / m_total.sqrt(),
-        });
-        for k in 1..n {
-            // x^T M_half x = 1; full mode = mirror, full modal mass 2 -> / sqrt 2
-            let v = x[(wheel_dof, k)] / std::f64::consts::SQRT_2;
-            modes.push(Mode {
-                frequency_hz: lam[k].max(0.0).sqrt() / (2.0 * std::f64::consts::PI),
-                wheel_value: v.abs(),
-            });
-        }
-        Ok(modes)
-    }
-
     // ---- transfer matrices ------------------------------------------------
 
     /// Reference length of the scaled state, m (half axle).
@@ -530,23 +346,59 @@ impl Wheelset {
     /// Symmetric modes up to `f_max` Hz by the exact transfer-matrix
     /// frequency equation, the rigid translation first; the mode values at
     /// the wheel come from the null vector and a Gauss-Legendre integral of
-    /// the kinetic energy along the axle.
+    /// the kinetic energy along the axle. The roots are bracketed by a scan
+    /// in steps of [`TMM_SCAN_STEP_HZ`] and refined by Brent's method.
     ///
     /// # Errors
     /// [`NumericalError`] if a root cannot be refined.
     pub fn tmm_modes(&self, f_max: f64) -> Result<Vec<Mode>, NumericalError> {
+        self.tmm_modes_scanned(f_max, 1)
+    }
+
+    /// [`Self::tmm_modes`] with the scan's sign changes looked for every
+    /// `stride` steps of [`TMM_SCAN_STEP_HZ`] and then located on the fine
+    /// grid by bisection over its points: the same brackets, hence the same
+    /// roots bit for bit, wherever a coarse interval holds at most one root
+    /// of the fine scan; an interval with two roots shows no sign change and
+    /// loses both (the caller's count check against the FE model catches
+    /// that, [`Self::modal`]).
+    ///
+    /// # Errors
+    /// As [`Self::tmm_modes`].
+    pub fn tmm_modes_scanned(
+        &self,
+        f_max: f64,
+        stride: usize,
+    ) -> Result<Vec<Mode>, NumericalError> {
         let two_pi = 2.0 * std::f64::consts::PI;
         let mut modes = vec![Mode {
             frequency_hz: 0.0,
             wheel_value: 1.0 / self.total_mass().sqrt(),
         }];
+        let stride = stride.max(1);
         let nsteps = (f_max / TMM_SCAN_STEP_HZ).ceil() as usize;
-        let mut f_prev = 0.5 * TMM_SCAN_STEP_HZ;
-        let mut d_prev = self.tmm_determinant(two_pi * f_prev);
-        for k in 1..=nsteps {
-            let f = 0.5 * TMM_SCAN_STEP_HZ + k as f64 * TMM_SCAN_STEP_HZ;
-            let d = self.tmm_determinant(two_pi * f);
-            if d == 0.0 || d.signum() != d_prev.signum() {
+        let grid = |k: usize| 0.5 * TMM_SCAN_STEP_HZ + k as f64 * TMM_SCAN_STEP_HZ;
+        let det = |k: usize| self.tmm_determinant(two_pi * grid(k));
+        // a sign change between grid points k-1 and k (as the fine scan)
+        let changes = |d_prev: f64, d: f64| d == 0.0 || d.signum() != d_prev.signum();
+        let mut k_prev = 0;
+        let mut d_prev = det(0);
+        while k_prev < nsteps {
+            let k_next = (k_prev + stride).min(nsteps);
+            let d_next = det(k_next);
+            if changes(d_prev, d_next) {
+                // a fine sign change in (k_prev, k_next], by bisection over the grid
+                let (mut a, mut da, mut b, mut db) = (k_prev, d_prev, k_next, d_next);
+                while b - a > 1 {
+                    let c = a + (b - a) / 2;
+                    let dc = det(c);
+                    if changes(da, dc) {
+                        (b, db) = (c, dc);
+                    } else {
+                        (a, da) = (c, dc);
+                    }
+                }
+                let (f_prev, f) = (grid(a), grid(b));
                 let root = brent_root(
                     |ff| self.tmm_determinant(two_pi * ff),
                     f_prev,
@@ -560,9 +412,11 @@ impl Wheelset {
                         wheel_value: self.tmm_wheel_value(two_pi * root),
                     });
                 }
+                // go on from the bracket's end, as the fine scan
+                (k_prev, d_prev) = (b, db);
+            } else {
+                (k_prev, d_prev) = (k_next, d_next);
             }
-            f_prev = f;
-            d_prev = d;
         }
         Ok(modes)
     }
@@ -624,28 +478,6 @@ impl Wheelset {
         (wheel_v / (2.0 * kinetic).sqrt()).abs()
     }
 
-    /// FE frequencies Richardson-extrapolated from the meshes `h` and `h/2`
-    /// (`f^2 = (4 f_{h/2}^2 - f_h^2) / 3`, the shear-strain error being
-    /// O(h^2)); mode values from the finer mesh.
-    ///
-    /// # Errors
-    /// As [`Wheelset::fe_modes`].
-    pub fn fe_modes_extrapolated(&self, h: f64) -> Result<Vec<Mode>, NumericalError> {
-        let coarse = self.fe_modes(h)?;
-        let fine = self.fe_modes(0.5 * h)?;
-        Ok(fine
-            .iter()
-            .zip(&coarse)
-            .map(|(f, c)| {
-                let l2 = (4.0 * f.frequency_hz.powi(2) - c.frequency_hz.powi(2)) / 3.0;
-                Mode {
-                    frequency_hz: l2.max(0.0).sqrt(),
-                    wheel_value: f.wheel_value,
-                }
-            })
-            .collect())
-    }
-
     /// The modal plan of this wheelset: the exact transfer-matrix modes up to
     /// the highest frequency kept, checked against the (extrapolated) FE
     /// model: same number of modes, frequencies within
@@ -656,9 +488,12 @@ impl Wheelset {
     pub fn modal(&self) -> Result<WheelsetModes, Error> {
         let f_max = self.params.max_mode_frequency_hz;
         let h = FE_MAX_ELEMENT_LENGTH_M.min(self.params.axle_length_m / 200.0);
-        let fe = self.fe_modes_extrapolated(h)?;
-        let fe: Vec<Mode> = fe.into_iter().filter(|m| m.frequency_hz <= f_max).collect();
-        let tmm = self.tmm_modes(f_max)?;
+        let fe = self.fe_frequencies_extrapolated(h, f_max)?;
+        let mut tmm = self.tmm_modes_scanned(f_max, TMM_SCAN_STRIDE)?;
+        if tmm.len() != fe.len() {
+            // two roots within one coarse interval: the fine scan
+            tmm = self.tmm_modes(f_max)?;
+        }
         check_modes_agree(&fe, &tmm)?;
         Ok(WheelsetModes::new(
             self.total_mass(),
@@ -668,8 +503,9 @@ impl Wheelset {
     }
 }
 
-/// Checks that two mode lists agree (count and frequency).
-fn check_modes_agree(fe: &[Mode], tmm: &[Mode]) -> Result<(), NumericalError> {
+/// Checks that the FE frequencies (Hz) and the transfer-matrix modes agree
+/// (count and frequency).
+fn check_modes_agree(fe: &[f64], tmm: &[Mode]) -> Result<(), NumericalError> {
     if fe.len() != tmm.len() {
         return Err(NumericalError::CheckFailed {
             what: "wheelset modes",
@@ -680,14 +516,14 @@ fn check_modes_agree(fe: &[Mode], tmm: &[Mode]) -> Result<(), NumericalError> {
             ),
         });
     }
-    for (a, b) in fe.iter().zip(tmm).skip(1) {
-        let rel = (a.frequency_hz - b.frequency_hz).abs() / b.frequency_hz;
+    for (&a, b) in fe.iter().zip(tmm).skip(1) {
+        let rel = (a - b.frequency_hz).abs() / b.frequency_hz;
         if rel > crate::tolerances::WHEELSET_FE_TMM {
             return Err(NumericalError::CheckFailed {
                 what: "wheelset modes",
                 detail: format!(
-                    "FE {} Hz vs transfer matrix {} Hz (relative {rel:e})",
-                    a.frequency_hz, b.frequency_hz
+                    "FE {a} Hz vs transfer matrix {} Hz (relative {rel:e})",
+                    b.frequency_hz
                 ),
             });
         }
