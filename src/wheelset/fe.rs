@@ -23,14 +23,15 @@ use crate::error::NumericalError;
 use crate::math::numerics::gauss_legendre;
 
 /// Half-bandwidth of the FE matrices: an element couples the two nodes'
-/// `(v, psi)`, so a row reaches three neighbours.
+/// `(v, psi)`, so a row reaches three neighbours ([`FePencil::count_below`]
+/// is written for this band).
 pub const BAND: usize = 3;
 
 /// Relative width, of the eigenvalue, at which the bisection of
-/// [`FePencil::eigenvalues_up_to`] stops: a few ulps (the count itself is
-/// exact arithmetic's up to the `LDL^T`'s backward error, ~1e-12 of the low
-/// eigenvalues here).
-const BISECTION_REL_WIDTH: f64 = 8.0 * f64::EPSILON;
+/// [`FePencil::eigenvalues_up_to`] stops: the `LDL^T`'s backward error
+/// leaves the low eigenvalues uncertain at ~1e-12 anyway (frequencies to
+/// 5e-13), four orders below the FE/TMM check.
+const BISECTION_REL_WIDTH: f64 = 1e-12;
 
 /// Bisection steps at most per eigenvalue (halving from the bound down to
 /// [`BISECTION_REL_WIDTH`] takes ~60).
@@ -61,38 +62,28 @@ impl FePencil {
     /// below `sigma`: the negative pivots of `LDL^T = K - sigma M` (no
     /// pivoting; a zero pivot is replaced by a tiny negative one, i.e.
     /// `sigma` is taken as just above the eigenvalue it hits).
-    #[allow(clippy::needless_range_loop)] // band offsets index three arrays
     pub fn count_below(&self, sigma: f64) -> usize {
-        const R: usize = BAND + 1;
-        // the last R rows: l[i % R][d] = L[i][i - d] (d >= 1), dd[i % R] = D[i]
-        let mut l = [[0.0f64; R]; R];
-        let mut dd = [0.0f64; R];
+        // the band of three unrolled: the last three pivots D and their
+        // reciprocals, the previous two rows of L (rows before the first
+        // act as D = 1, L = 0, and the band entries before column 0 are 0)
+        let (mut d1, mut d2, mut d3) = (1.0f64, 1.0f64, 1.0f64);
+        let (mut inv1, mut inv2, mut inv3) = (1.0f64, 1.0f64, 1.0f64);
+        // l1_1 = L[i-1][i-2], l1_2 = L[i-1][i-3], l2_1 = L[i-2][i-3]
+        let (mut l1_1, mut l1_2, mut l2_1) = (0.0f64, 0.0f64, 0.0f64);
         let mut negative = 0;
-        for i in 0..self.len() {
-            let mut row = [0.0f64; R];
-            // row i of L: L[i][j] for j = i-BAND..i-1, ascending
-            for dj in (1..=BAND.min(i)).rev() {
-                let j = i - dj;
-                let mut s = self.k[i][dj] - sigma * self.m[i][dj];
-                // L[i][kk] L[j][kk] D[kk] over kk < j within both bands
-                for dk in (dj + 1)..=BAND.min(i) {
-                    let kk = i - dk;
-                    s -= row[dk] * l[j % R][j - kk] * dd[kk % R];
-                }
-                row[dj] = s / dd[j % R];
-            }
-            let mut d = self.k[i][0] - sigma * self.m[i][0];
-            for dk in 1..=BAND.min(i) {
-                d -= row[dk] * row[dk] * dd[(i - dk) % R];
-            }
+        for (k, m) in self.k.iter().zip(&self.m) {
+            let a = |d: usize| k[d] - sigma * m[d];
+            let r3 = a(3) * inv3;
+            let r2 = (a(2) - r3 * l2_1 * d3) * inv2;
+            let r1 = (a(1) - r2 * l1_1 * d2 - r3 * l1_2 * d3) * inv1;
+            let mut d = a(0) - r1 * r1 * d1 - r2 * r2 * d2 - r3 * r3 * d3;
             if d == 0.0 {
                 d = -f64::MIN_POSITIVE;
             }
-            if d < 0.0 {
-                negative += 1;
-            }
-            l[i % R] = row;
-            dd[i % R] = d;
+            negative += usize::from(d < 0.0);
+            (d3, d2, d1) = (d2, d1, d);
+            (inv3, inv2, inv1) = (inv2, inv1, 1.0 / d);
+            (l2_1, l1_2, l1_1) = (l1_1, r2, r1);
         }
         negative
     }
@@ -111,7 +102,30 @@ impl FePencil {
         while self.count_below(bound) < 2 && bound < f64::MAX / 4.0 {
             bound *= 4.0;
         }
-        let first = self.bisect(1, 0.0, bound);
+        let total = self.count_below(lambda_max).max(2);
+        // brackets of every index, narrowed by every count
+        // (count_below(lo[j]) <= j < count_below(hi[j]))
+        let mut lo = vec![0.0; total];
+        let mut hi = vec![bound; total];
+        let mut out = vec![0.0; total];
+        for index in 1..total {
+            for _ in 0..MAX_BISECTIONS {
+                let (a, b) = (lo[index], hi[index]);
+                let mid = 0.5 * (a + b);
+                if b - a <= BISECTION_REL_WIDTH * b || mid <= a || mid >= b {
+                    break;
+                }
+                let c = self.count_below(mid);
+                for h in &mut hi[..c.min(total)] {
+                    *h = h.min(mid);
+                }
+                for l in &mut lo[c.min(total)..] {
+                    *l = l.max(mid);
+                }
+            }
+            out[index] = 0.5 * (lo[index] + hi[index]);
+        }
+        let first = out[1];
         let tau = RIGID_MODE_TOLERANCE * first;
         let (below, near) = (self.count_below(-tau), self.count_below(tau));
         if below != 0 || near != 1 {
@@ -122,36 +136,7 @@ impl FePencil {
                 ),
             });
         }
-        let total = self.count_below(lambda_max).max(2);
-        let mut out = vec![0.0, first];
-        for index in 2..total {
-            let lo = out[index - 1];
-            let next = if self.count_below(lo) > index {
-                lo // a multiple eigenvalue: equal to the previous one
-            } else {
-                self.bisect(index, lo, lambda_max)
-            };
-            out.push(next);
-        }
         Ok(out)
-    }
-
-    /// The eigenvalue of this index (0-based), given
-    /// `count_below(lo) <= index < count_below(hi)`, bisected to
-    /// [`BISECTION_REL_WIDTH`].
-    fn bisect(&self, index: usize, mut lo: f64, mut hi: f64) -> f64 {
-        for _ in 0..MAX_BISECTIONS {
-            let mid = 0.5 * (lo + hi);
-            if hi - lo <= BISECTION_REL_WIDTH * hi || mid <= lo || mid >= hi {
-                break;
-            }
-            if self.count_below(mid) > index {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        0.5 * (lo + hi)
     }
 
     /// The dense matrices `(K, M)` of the band storage.
@@ -421,16 +406,23 @@ impl Wheelset {
     ) -> Result<Vec<f64>, NumericalError> {
         let two_pi = 2.0 * std::f64::consts::PI;
         let lam_max = (two_pi * FE_PAIRING_MARGIN * f_max).powi(2);
-        let fine = self.fe_pencil(0.5 * h).eigenvalues_up_to(lam_max)?;
+        // the two meshes on two threads
         let coarse_pencil = self.fe_pencil(h);
+        let (fine, coarse) = std::thread::scope(|s| {
+            let coarse = s.spawn(|| coarse_pencil.eigenvalues_up_to(lam_max));
+            let fine = self.fe_pencil(0.5 * h).eigenvalues_up_to(lam_max);
+            let coarse = coarse
+                .join()
+                .unwrap_or_else(|p| std::panic::resume_unwind(p));
+            (fine, coarse)
+        });
+        let fine = fine?;
+        let mut coarse = coarse?;
         let mut bound = lam_max;
-        let coarse = loop {
-            let c = coarse_pencil.eigenvalues_up_to(bound)?;
-            if c.len() >= fine.len() || c.len() == coarse_pencil.len() {
-                break c;
-            }
+        while coarse.len() < fine.len() && coarse.len() < coarse_pencil.len() {
             bound *= 4.0;
-        };
+            coarse = coarse_pencil.eigenvalues_up_to(bound)?;
+        }
         let mut out = vec![0.0];
         for (f, c) in fine.iter().zip(&coarse).skip(1) {
             let (ff, fc) = (f.sqrt() / two_pi, c.sqrt() / two_pi);
