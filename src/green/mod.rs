@@ -398,6 +398,11 @@ impl TrackGreen {
                 let (lower, upper) = std::thread::scope(|s| {
                     let upper = s.spawn(|| half_band(split, k_u, fresh.clone()));
                     let lower = half_band(0, split - 1, fresh.clone());
+                    // the lower part is the shorter: plan the inverse FFT
+                    // (the process-wide cache) while the upper one finishes
+                    if lower.is_ok() {
+                        real_fft_inverse_after(&planned);
+                    }
                     let upper = upper
                         .join()
                         .unwrap_or_else(|p| std::panic::resume_unwind(p));

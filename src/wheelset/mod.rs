@@ -130,11 +130,11 @@ pub const FE_MAX_ELEMENT_LENGTH_M: f64 = 0.01;
 pub const TMM_SCAN_STEP_HZ: f64 = 0.5;
 
 /// Steps of [`TMM_SCAN_STEP_HZ`] between the points at which
-/// [`Wheelset::modal`] first looks for the transfer-matrix roots (8 Hz:
+/// [`Wheelset::modal`] first looks for the transfer-matrix roots (32 Hz:
 /// symmetric wheelset modes lie tens of Hz apart or more; where two do fall
 /// within one interval the count check against FE sends it back to the fine
 /// scan).
-pub const TMM_SCAN_STRIDE: usize = 16;
+pub const TMM_SCAN_STRIDE: usize = 64;
 
 /// Relative size of the rigid-mode eigenvalue of the FE model compared with
 /// the first flexible one, above which the model is reported as broken.
