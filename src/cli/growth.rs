@@ -15,6 +15,7 @@ use wheelrail::output::{csv_table, ensure_dir, write_atomic};
 use wheelrail::report::plot::{render_heat_map, HeatMap, Series, Style};
 use wheelrail::system::System;
 use wheelrail::track::discrete::table::TableOptions;
+use wheelrail::wear::growth::DEFAULT_SIDEBAND_TOLERANCE;
 use wheelrail::wear::{DiscreteTransfer, GrowthMap, GrowthModel, GrowthPoint};
 
 use super::map::{map_grid, parse_velocity_range, parse_wavelength_range};
@@ -72,6 +73,27 @@ pub(super) fn discrete_transfer(cfg: &Config) -> DiscreteTransfer {
     DiscreteTransfer::Sidebands {
         harmonics: cfg.solver.track_harmonics.map(|m| m as usize),
         harmonics_tolerance: cfg.solver.track_harmonics_tolerance,
+        sideband_tolerance: None,
+    }
+}
+
+/// The force transfer of `growth` on a discrete track: as
+/// [`discrete_transfer`], with per velocity the stated-accuracy number of
+/// sidebands `P <= M` of [`DEFAULT_SIDEBAND_TOLERANCE`] (the last sideband
+/// kept changes the row by at most 1e-4 of its largest `|G|`,
+/// [`GrowthModel::velocity_row`]).
+fn growth_transfer(cfg: &Config) -> DiscreteTransfer {
+    match discrete_transfer(cfg) {
+        DiscreteTransfer::Sidebands {
+            harmonics,
+            harmonics_tolerance,
+            ..
+        } => DiscreteTransfer::Sidebands {
+            harmonics,
+            harmonics_tolerance,
+            sideband_tolerance: Some(DEFAULT_SIDEBAND_TOLERANCE),
+        },
+        other => other,
     }
 }
 
@@ -103,7 +125,7 @@ pub fn growth_command(
     // velocity (a discrete track; continuous: no effect)
     let model = with_filter(
         GrowthModel::new(&system, law)
-            .with_discrete_transfer(discrete_transfer(&cfg))
+            .with_discrete_transfer(growth_transfer(&cfg))
             .with_harmonics_table(Some(TableOptions::default())),
         filter,
     );

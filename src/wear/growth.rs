@@ -64,11 +64,14 @@ pub const TABLE_MIN_FREQUENCIES: usize = 700;
 
 /// Most sidebands `P` each side for which [`GrowthModel::with_harmonics_table`]
 /// builds a table: with many sidebands the `4P + 1` harmonics over the
-/// range widened by `2 P Omega_L` need more exact evaluations than the row
-/// (measured: slab-discrete at 30 m/s, `P = 2`, 905 frequencies: the row in
-/// 0.25 s against 0.45 s exact; ballasted-discrete at 70 m/s, `P = 12`, 725
-/// frequencies: 17.8 s against 8.7 s). Above it the exact harmonics.
-pub const TABLE_MAX_SIDEBANDS: usize = 4;
+/// range widened by `2 P Omega_L` need more exact evaluations than the row.
+/// Measured on ballasted-discrete, 181 wavelengths 20..200 mm, table
+/// against exact grid: 40 m/s, `P = 3..6`: 0.81 / 1.08 s, 1.04 / 1.69 s,
+/// 1.80 / 2.55 s, 1.78 / 3.84 s; 100 m/s, `P = 3..6`: 0.96 / 0.91 s,
+/// 1.28 / 1.45 s, 1.59 / 2.10 s, 2.06 / 3.26 s; with only 13 wavelengths
+/// at 70 m/s, `P = 12` (725 frequencies): 17.8 s against 8.7 s. Above it
+/// the exact harmonics.
+pub const TABLE_MAX_SIDEBANDS: usize = 6;
 
 /// The contact filter `H_c(k)`: the wavenumber `k` (rad/m) to a
 /// dimensionless real factor (1: no filter). The filters of
@@ -109,29 +112,72 @@ pub enum DiscreteTransfer {
     BayAveraged,
     /// The sidebands of docs/model.md §11.5 about the parametric state of
     /// the harmonic balance, with the wear law along the bay at the
-    /// parametric force (docs/model.md §13): `P = M` sidebands each side,
-    /// `M` the rail harmonics.
+    /// parametric force (docs/model.md §13): `P <= M` sidebands each side
+    /// (`P = M` or the stated-accuracy rule of `sideband_tolerance`), `M`
+    /// the rail harmonics.
     Sidebands {
-        /// `M` (and `P`); `None`: per velocity the smallest `M` whose
+        /// `M` (the upper bound of `P`); `None`: per velocity the smallest `M` whose
         /// left-out harmonics meet `harmonics_tolerance`
         /// ([`crate::time_domain::settings::resolve_harmonics`], the rule of
         /// the time domain).
         harmonics: Option<usize>,
         /// The accuracy of the automatic `M` (fraction of `|alpha_0|`).
         harmonics_tolerance: f64,
+        /// The stated accuracy of the number of sidebands `P` of a row
+        /// (dimensionless, a fraction of the row's largest `|G|`, in
+        /// `(0, 1)`): `Some(tol)`, per velocity the smallest `P <= M` whose
+        /// row changes by at most `tol` of its largest `|G|` when the
+        /// sideband `P` is added to `P - 1` ([`GrowthModel::velocity_row`],
+        /// docs/model.md §13, "the number of sidebands"); `None`, `P = M`.
+        /// The parametric state keeps the `M` rail harmonics either way.
+        sideband_tolerance: Option<f64>,
     },
 }
 
 impl DiscreteTransfer {
     /// The sideband model with the automatic `M` of the default accuracy
-    /// ([`crate::green::periodic::DEFAULT_TRACK_HARMONICS_ACCURACY`]).
+    /// ([`crate::green::periodic::DEFAULT_TRACK_HARMONICS_ACCURACY`]) and
+    /// `P = M` sidebands.
     pub fn sidebands() -> Self {
         DiscreteTransfer::Sidebands {
             harmonics: None,
             harmonics_tolerance: crate::green::periodic::DEFAULT_TRACK_HARMONICS_ACCURACY,
+            sideband_tolerance: None,
+        }
+    }
+
+    /// The sideband model with the automatic `M` of the default accuracy
+    /// and the stated-accuracy number of sidebands `P <= M` of
+    /// [`DEFAULT_SIDEBAND_TOLERANCE`] (the rule of
+    /// [`GrowthModel::velocity_row`]; `wheelrail growth`).
+    pub fn sidebands_within_tolerance() -> Self {
+        DiscreteTransfer::Sidebands {
+            harmonics: None,
+            harmonics_tolerance: crate::green::periodic::DEFAULT_TRACK_HARMONICS_ACCURACY,
+            sideband_tolerance: Some(DEFAULT_SIDEBAND_TOLERANCE),
         }
     }
 }
+
+/// Default stated accuracy of the number of sidebands of a growth row
+/// ([`DiscreteTransfer::Sidebands`]'s `sideband_tolerance`): 1e-4 of the
+/// row's largest `|G|`, two decades above the quadrature's own noise in
+/// the rates (~1e-6, the `P = M - 1` against `P = M` differences on
+/// ballasted-discrete) and far below the map's resolution of the
+/// fastest-growing wavelength (1 mm steps, where `G` changes by about 1e-3
+/// of its peak).
+pub const DEFAULT_SIDEBAND_TOLERANCE: f64 = 1e-4;
+
+/// Bound of the decay ratio `Delta_P / Delta_{P-1}` the sideband rule
+/// extrapolates with (a slower decay is taken as this): the prediction only
+/// picks the level to compute, the check on the whole row decides.
+const SIDEBAND_DECAY_MAX: f64 = 0.5;
+
+/// The sideband rule's first level, `min(4, M)` sidebands: on
+/// ballasted-discrete (`M = 9..13`) the rule takes `P = 3..5` at 10..100
+/// m/s (measured), so one level mostly settles it, else the decay of its
+/// last two changes predicts the next.
+const SIDEBAND_FIRST_LEVEL: usize = 4;
 
 /// One point of the growth map.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
@@ -337,9 +383,31 @@ impl<'s> GrowthModel<'s> {
 
     /// The rates at the velocity `v` (m/s) for every wavelength (m).
     ///
+    /// With [`DiscreteTransfer::Sidebands`] and a `sideband_tolerance`
+    /// `tol`, the number of sidebands `P` of the row is the smallest
+    /// `2 <= P <= M` whose last sideband changes the row by at most `tol`
+    /// of its largest `|G|`,
+    /// `max_j |G_P(lambda_j) - G_{P-1}(lambda_j)| <= tol max_j |G_P(lambda_j)|`
+    /// (`G_{P-1}` from the same harmonics, truncated), or `P = M` (the
+    /// reference: `M` is the bound, `M <= 2` gives `P = M`); the row
+    /// reported is `G_P`. The sidebands' contributions decay geometrically
+    /// (about 1/20 per sideband at the first ones on ballasted-discrete),
+    /// so the left-out ones change `G` by less than the last one kept
+    /// (tests/wear.rs checks the rows against `P = M`). The rule computes
+    /// the harmonics of one level `L` (first `min(4, M)`) and the rows of
+    /// every `P <= L` from them (the middle harmonics); if no `P <= L`
+    /// passes, the changes `Delta_{L-1}, Delta_L` of the last two sidebands
+    /// give the decay ratio `rho` (at most [`SIDEBAND_DECAY_MAX`]) and the
+    /// next level is the first whose extrapolated change `Delta_L
+    /// rho^(P-L)` meets `tol` (at least `L + 1`, at most `M`); its check
+    /// on the whole row decides, a miss is followed by the
+    /// next. The parametric state keeps the `M` rail harmonics (one
+    /// harmonic balance per row).
+    ///
     /// # Errors
-    /// [`ParameterError`] for a velocity not in `(0, V_cr)` or a wavelength
-    /// not finite and positive; the errors of the receptances.
+    /// [`ParameterError`] for a velocity not in `(0, V_cr)`, a wavelength
+    /// not finite and positive or a `sideband_tolerance` not in `(0, 1)`;
+    /// the errors of the receptances.
     pub fn velocity_row(&self, v: f64, wavelengths: &[f64]) -> Result<Vec<GrowthPoint>, Error> {
         crate::error::positive(crate::track::VELOCITY, v, "m/s")?;
         for &l in wavelengths {
@@ -370,6 +438,7 @@ impl<'s> GrowthModel<'s> {
                     DiscreteTransfer::Sidebands {
                         harmonics,
                         harmonics_tolerance,
+                        sideband_tolerance,
                     } => {
                         let (m, _) = crate::time_domain::settings::resolve_harmonics(
                             pt,
@@ -377,7 +446,13 @@ impl<'s> GrowthModel<'s> {
                             harmonics,
                             harmonics_tolerance,
                         )?;
-                        Some(self.rows_with_mean(pt, v, wavelengths, m, m)?)
+                        Some(match sideband_tolerance {
+                            None => self.rows_with_mean(pt, v, wavelengths, m, m)?,
+                            Some(tol) => {
+                                let r = self.rows_within(pt, v, wavelengths, m, tol)?;
+                                (r.rows, r.mean)
+                            }
+                        })
                     }
                 };
                 let a0_table = sidebands.as_ref().and_then(|(_, a0)| a0.as_ref());
@@ -467,29 +542,8 @@ impl<'s> GrowthModel<'s> {
         p: usize,
         m: usize,
     ) -> Result<(Vec<(f64, Complex64)>, Option<Vec<Complex64>>), Error> {
-        let tp = 2.0 * std::f64::consts::PI;
         let (responses, q_p, a0) = self.responses_with_mean(pt, v, wavelengths, p, m)?;
-        let phases = KernelPhases::new(q_p.len(), p);
-        // the fast map: the law along the bay through its checked
-        // interpolant in the force; else every sample exactly
-        let plan = if self.table.is_some() {
-            KernelPlan::new(&q_p, &phases)
-        } else {
-            None
-        };
-        let rows = wavelengths
-            .iter()
-            .zip(&responses)
-            .map(|(&l, s)| {
-                let k = tp / l;
-                let kernel = match &plan {
-                    Some(plan) => plan.kernel(&self.law, k, &q_p, &phases),
-                    None => wear_kernel_with(&self.law, k, &q_p, &phases),
-                };
-                (sideband_growth_rate((self.filter)(k), &kernel, s), s.at(0))
-            })
-            .collect();
-        Ok((rows, a0))
+        Ok((self.rows_from(wavelengths, &responses, &q_p, p), a0))
     }
 
     /// The sideband responses `D_p / r^` of every wavelength (m) at `v`
@@ -522,11 +576,33 @@ impl<'s> GrowthModel<'s> {
         p: usize,
         m: usize,
     ) -> Result<(Vec<Sidebands>, Vec<f64>, Option<Vec<Complex64>>), Error> {
-        let tp = 2.0 * std::f64::consts::PI;
         let (c, q_p) = bay_state(self.system, pt, v, p, m)?;
+        let level = self.harmonics_level(pt, v, wavelengths, p, self.table.as_ref())?;
+        let responses = level.responses(self.system, wavelengths, &c, p)?;
+        let a0 = level.mean(wavelengths.len());
+        Ok((responses, q_p, a0))
+    }
+
+    /// The receptance harmonics `alpha_j(Omega_i + n Omega_L, V)`, `|j| <=
+    /// 2 p`, `|n| <= p`, of every wavelength (m) at `v` (m/s): from a
+    /// [`HarmonicsTable`] with `table` when the row has at least
+    /// [`TABLE_MIN_FREQUENCIES`] sideband frequencies and at most
+    /// [`TABLE_MAX_SIDEBANDS`] sidebands, else (or if the table does not
+    /// converge) the exact grid.
+    ///
+    /// # Errors
+    /// As [`crate::track::PeriodicTrack::receptance_harmonics_grid`].
+    fn harmonics_level(
+        &self,
+        pt: &dyn crate::track::PeriodicTrack,
+        v: f64,
+        wavelengths: &[f64],
+        p: usize,
+        table: Option<&TableOptions>,
+    ) -> Result<HarmonicsLevel, Error> {
+        let tp = 2.0 * std::f64::consts::PI;
         let omega_l = tp * v / pt.spacing_m();
         let pi = p as i64;
-        let nl = wavelengths.len();
         // sideband n of wavelength j at index (n + P) nl + j: each block a
         // sorted sweep for the grid's neighbour starts
         let omegas: Vec<f64> = (-pi..=pi)
@@ -536,9 +612,9 @@ impl<'s> GrowthModel<'s> {
                     .map(move |&l| tp * v / l + n as f64 * omega_l)
             })
             .collect();
-        let table = match self.table {
+        let table = match table {
             Some(opts) if omegas.len() >= TABLE_MIN_FREQUENCIES && p <= TABLE_MAX_SIDEBANDS => {
-                harmonics_table(pt, v, 2 * p, &omegas, &opts)?
+                harmonics_table(pt, v, 2 * p, &omegas, opts)?
             }
             _ => None,
         };
@@ -549,18 +625,140 @@ impl<'s> GrowthModel<'s> {
                 .collect::<Result<Vec<_>, Error>>()?,
             None => pt.receptance_harmonics_grid(&omegas, v, 2 * p)?,
         };
-        let a0 = table
-            .as_ref()
-            .map(|_| (0..nl).map(|j| h[p * nl + j][2 * p]).collect());
-        let responses = (0..nl)
-            .map(|j| {
-                let k = tp / wavelengths[j];
-                let hs: Vec<Vec<Complex64>> =
-                    (0..2 * p + 1).map(|n| h[n * nl + j].clone()).collect();
-                sideband_response_with_harmonics(self.system, k * v, omega_l, &c, &hs)
+        Ok(HarmonicsLevel {
+            v,
+            omega_l,
+            p,
+            tabled: table.is_some(),
+            h,
+        })
+    }
+
+    /// The rows of the stated-accuracy number of sidebands `P <= m` at `v`
+    /// (m/s) with `m` rail harmonics and the tolerance `tol` (of the row's
+    /// largest `|G|`): the rule of [`Self::velocity_row`].
+    ///
+    /// # Errors
+    /// [`ParameterError`] for `tol` not in `(0, 1)`; as
+    /// [`Self::sideband_rows`].
+    pub fn rows_within(
+        &self,
+        pt: &dyn crate::track::PeriodicTrack,
+        v: f64,
+        wavelengths: &[f64],
+        m: usize,
+        tol: f64,
+    ) -> Result<SidebandRows, Error> {
+        let tol = crate::error::positive(SIDEBAND_TOLERANCE, tol, "")?;
+        if tol >= 1.0 {
+            return Err(ParameterError::OutOfRange {
+                parameter: SIDEBAND_TOLERANCE.into(),
+                value: tol,
+                unit: "",
+                min: 0.0,
+                max: 1.0,
+            }
+            .into());
+        }
+        // one parametric state for every level: its compliance
+        // coefficients at P are the middle 4P + 1 of those at M (the same
+        // samples: the balance's P_b = max(3M, 8) > 2P)
+        let (c, q_p) = bay_state(self.system, pt, v, m, m)?;
+        let c_at = |p: usize| &c[2 * (m - p)..=2 * (m + p)];
+        let mut level = SIDEBAND_FIRST_LEVEL.min(m);
+        loop {
+            let h = self.harmonics_level(pt, v, wavelengths, level, self.table.as_ref())?;
+            // the rates of every P <= level from the same harmonics (the
+            // middle ones), and the change each sideband brings
+            let rates: Vec<Vec<f64>> = (1..=level)
+                .map(|p| self.level_rates(&h, wavelengths, c_at(p), &q_p, p))
+                .collect::<Result<_, Error>>()?;
+            // changes[p - 2]: max |G_p - G_{p-1}| / max |G_p|, p = 2..=level
+            let changes: Vec<f64> = rates
+                .windows(2)
+                .map(|w| match largest_change(&w[0], &w[1]) {
+                    // no change (e.g. no growth at all): any P is exact
+                    0.0 => 0.0,
+                    d => d / largest(&w[1]),
+                })
+                .collect();
+            let pass = (2..=level).find(|&p| changes[p - 2] <= tol);
+            if let Some(p) = pass.or((level == m).then_some(m)) {
+                let responses = h.responses(self.system, wavelengths, c_at(p), p)?;
+                return Ok(SidebandRows {
+                    rows: self.rows_from(wavelengths, &responses, &q_p, p),
+                    sidebands: p,
+                    change: (p >= 2).then(|| changes[p - 2]),
+                    tabled: h.tabled,
+                    mean: h.mean(wavelengths.len()),
+                });
+            }
+            // the next level from the decay of the last two changes
+            let last = changes[level - 2];
+            let rho = if level >= 3 && changes[level - 3] > 0.0 {
+                (last / changes[level - 3]).min(SIDEBAND_DECAY_MAX)
+            } else {
+                SIDEBAND_DECAY_MAX
+            };
+            let mut next = level + 1;
+            let mut d = last * rho;
+            while next < m && !(d <= tol) {
+                next += 1;
+                d *= rho;
+            }
+            level = next;
+        }
+    }
+
+    /// The growth rates with `p <= level.p` sidebands from the harmonics of
+    /// `level` (the middle ones), the compliance coefficients `c` of `p` and
+    /// the parametric force `q_p` (N).
+    fn level_rates(
+        &self,
+        level: &HarmonicsLevel,
+        wavelengths: &[f64],
+        c: &[Complex64],
+        q_p: &[f64],
+        p: usize,
+    ) -> Result<Vec<f64>, Error> {
+        let responses = level.responses(self.system, wavelengths, c, p)?;
+        Ok(self
+            .rows_from(wavelengths, &responses, q_p, p)
+            .into_iter()
+            .map(|r| r.0)
+            .collect())
+    }
+
+    /// [`sideband_growth_rate`] and `D_0 / r^` of every wavelength from its
+    /// responses with `p` sidebands and the parametric force `q_p` (N).
+    fn rows_from(
+        &self,
+        wavelengths: &[f64],
+        responses: &[Sidebands],
+        q_p: &[f64],
+        p: usize,
+    ) -> Vec<(f64, Complex64)> {
+        let tp = 2.0 * std::f64::consts::PI;
+        let phases = KernelPhases::new(q_p.len(), p);
+        // the fast map: the law along the bay through its checked
+        // interpolant in the force; else every sample exactly
+        let plan = if self.table.is_some() {
+            KernelPlan::new(q_p, &phases)
+        } else {
+            None
+        };
+        wavelengths
+            .iter()
+            .zip(responses)
+            .map(|(&l, s)| {
+                let k = tp / l;
+                let kernel = match &plan {
+                    Some(plan) => plan.kernel(&self.law, k, q_p, &phases),
+                    None => wear_kernel_with(&self.law, k, q_p, &phases),
+                };
+                (sideband_growth_rate((self.filter)(k), &kernel, s), s.at(0))
             })
-            .collect::<Result<_, Error>>()?;
-        Ok((responses, q_p, a0))
+            .collect()
     }
 
     /// The contact filter `H_c(k)` at the wavenumber `k` (rad/m).
@@ -626,6 +824,94 @@ impl<'s> GrowthModel<'s> {
             })
             .collect())
     }
+}
+
+/// Name of the sideband rule's tolerance in errors.
+pub const SIDEBAND_TOLERANCE: &str = "growth sideband tolerance";
+
+/// The rows of the sideband rule ([`GrowthModel::rows_within`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SidebandRows {
+    /// `(G, D_0 / r^)` of every wavelength (per passage, N/m).
+    pub rows: Vec<(f64, Complex64)>,
+    /// The number of sidebands `P` of the rows.
+    pub sidebands: usize,
+    /// `max_j |G_P - G_{P-1}| / max_j |G_P|` of the row (`None` at `P = M`,
+    /// the reference, not checked).
+    pub change: Option<f64>,
+    /// Whether the harmonics came from a [`HarmonicsTable`].
+    pub tabled: bool,
+    /// With a table, its `alpha_0(Omega_j, V)` (m/N) of every wavelength.
+    pub mean: Option<Vec<Complex64>>,
+}
+
+/// The receptance harmonics of a row's sideband frequencies at one level
+/// `p`: `h[(n + p) nl + j]` holds `alpha_i(Omega_j + n Omega_L, V)`, `i =
+/// -2p..2p` (index `i + 2p`, m/N).
+struct HarmonicsLevel {
+    v: f64,
+    omega_l: f64,
+    p: usize,
+    tabled: bool,
+    h: Vec<Vec<Complex64>>,
+}
+
+impl HarmonicsLevel {
+    /// The sideband responses with `p <= self.p` sidebands (the middle
+    /// harmonics of each of the middle `2p + 1` frequencies) and the
+    /// compliance coefficients `c` (`4p + 1`, m/N).
+    fn responses(
+        &self,
+        system: &System,
+        wavelengths: &[f64],
+        c: &[Complex64],
+        p: usize,
+    ) -> Result<Vec<Sidebands>, Error> {
+        let tp = 2.0 * std::f64::consts::PI;
+        let nl = wavelengths.len();
+        let (lp, off) = (self.p, self.p - p);
+        (0..nl)
+            .map(|j| {
+                let k = tp / wavelengths[j];
+                let hs: Vec<Vec<Complex64>> = (off..off + 2 * p + 1)
+                    .map(|n| {
+                        let h = &self.h[n * nl + j];
+                        if off == 0 {
+                            h.clone()
+                        } else {
+                            h[2 * off..=2 * (lp + p)].to_vec()
+                        }
+                    })
+                    .collect();
+                sideband_response_with_harmonics(system, k * self.v, self.omega_l, c, &hs)
+            })
+            .collect()
+    }
+
+    /// With a table, `alpha_0(Omega_j, V)` of every wavelength.
+    fn mean(&self, nl: usize) -> Option<Vec<Complex64>> {
+        let p = self.p;
+        self.tabled
+            .then(|| (0..nl).map(|j| self.h[p * nl + j][2 * p]).collect())
+    }
+}
+
+/// The largest finite `|x|` (the exact sideband model gives NaN at a few
+/// points).
+fn largest(x: &[f64]) -> f64 {
+    x.iter()
+        .map(|g| g.abs())
+        .filter(|g| g.is_finite())
+        .fold(0.0, f64::max)
+}
+
+/// The largest finite `|a - b|`.
+fn largest_change(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .filter(|d| d.is_finite())
+        .fold(0.0, f64::max)
 }
 
 /// The [`HarmonicsTable`] of `alpha_j(Omega, V)`, `j = -m..m`, over the
