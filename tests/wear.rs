@@ -512,3 +512,120 @@ fn table_rows_match_the_exact_rows_on_the_discrete_presets() {
         assert_eq!(best(&a), best(&b), "{preset}");
     }
 }
+
+/// The rows of the sideband rule (`wheelrail growth`) against `P = M` on
+/// the discrete presets, two speeds each: the rule's own claim, within
+/// `DEFAULT_SIDEBAND_TOLERANCE` of the row's largest `|G|` (the
+/// left-out sidebands change `G` by less than the last one kept), both with
+/// the exact harmonics (the table is checked above). slab-discrete has
+/// `M = 2` by its accuracy: with `M = 4` given the rule has room to choose.
+#[test]
+fn sideband_rule_rows_match_p_equal_m_on_ballasted_discrete() {
+    sideband_rule_rows(&[
+        ("ballasted-discrete", None, 25.0),
+        ("ballasted-discrete", None, 70.0),
+    ]);
+}
+
+#[test]
+fn sideband_rule_rows_match_p_equal_m_on_slab_discrete() {
+    sideband_rule_rows(&[
+        ("slab-discrete", Some(4), 30.0),
+        ("slab-discrete", Some(4), 90.0),
+    ]);
+}
+
+/// The check of [`sideband_rule_rows_match_p_equal_m_on_ballasted_discrete`]
+/// for `(preset, M given, V)`.
+fn sideband_rule_rows(cases: &[(&str, Option<usize>, f64)]) {
+    use wheelrail::config::Config;
+    use wheelrail::system::System;
+    use wheelrail::wear::growth::DEFAULT_SIDEBAND_TOLERANCE;
+    use wheelrail::wear::{DiscreteTransfer, GrowthModel};
+    let ls: Vec<f64> = (0..31).map(|i| 0.02 + 0.006 * i as f64).collect();
+    for &(preset, m, v) in cases {
+        let cfg = Config::preset(preset).unwrap();
+        let system = System::from_config(&cfg).unwrap();
+        let law = cfg.wear.law(&cfg.contact).unwrap();
+        let pt = system.track().periodic().unwrap();
+        let transfer = |tol| DiscreteTransfer::Sidebands {
+            harmonics: m,
+            harmonics_tolerance: cfg.solver.track_harmonics_tolerance,
+            sideband_tolerance: tol,
+        };
+        let full = GrowthModel::new(&system, law).with_discrete_transfer(transfer(None));
+        let rule = GrowthModel::new(&system, law)
+            .with_discrete_transfer(transfer(Some(DEFAULT_SIDEBAND_TOLERANCE)));
+        let a = full.velocity_row(v, &ls).unwrap();
+        let b = rule.velocity_row(v, &ls).unwrap();
+        let (mm, _) = wheelrail::time_domain::settings::resolve_harmonics(
+            pt,
+            v,
+            m,
+            cfg.solver.track_harmonics_tolerance,
+        )
+        .unwrap();
+        let chosen = rule
+            .rows_within(pt, v, &ls, mm, DEFAULT_SIDEBAND_TOLERANCE)
+            .unwrap();
+        // the rule left sidebands out (else the comparison is void) and
+        // met its own check
+        assert!(
+            chosen.sidebands < mm,
+            "{preset} {v}: P = {}",
+            chosen.sidebands
+        );
+        assert!(chosen.change.unwrap() <= DEFAULT_SIDEBAND_TOLERANCE);
+        let g = |r: &[wheelrail::wear::GrowthPoint]| -> Vec<f64> {
+            r.iter().map(|p| p.growth_rate_per_passage).collect()
+        };
+        let (ga, gb) = (g(&a), g(&b));
+        let scale = ga
+            .iter()
+            .filter(|x| x.is_finite())
+            .fold(0.0f64, |s, x| s.max(x.abs()));
+        let mut worst = 0.0f64;
+        for (x, y) in ga.iter().zip(&gb) {
+            assert_eq!(x.is_finite(), y.is_finite(), "{preset} {v}");
+            if x.is_finite() {
+                worst = worst.max((x - y).abs() / scale);
+            }
+        }
+        eprintln!(
+            "{preset} {v} m/s: P = {} of M = {mm}, change {:e}, against P = M {worst:e}",
+            chosen.sidebands,
+            chosen.change.unwrap()
+        );
+        assert!(
+            worst <= DEFAULT_SIDEBAND_TOLERANCE,
+            "{preset} {v}: {worst:e}"
+        );
+        // the bay-averaged column does not depend on P
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!(x.growth_rate_bay_averaged, y.growth_rate_bay_averaged);
+        }
+        let best = |r: &[f64]| {
+            (0..r.len())
+                .filter(|&i| r[i] > 0.0)
+                .max_by(|&i, &j| r[i].total_cmp(&r[j]))
+        };
+        assert_eq!(best(&ga), best(&gb), "{preset} {v}");
+    }
+}
+
+#[test]
+fn a_bad_sideband_tolerance_is_a_typed_error() {
+    use wheelrail::config::Config;
+    use wheelrail::system::System;
+    use wheelrail::wear::growth::SIDEBAND_TOLERANCE;
+    use wheelrail::wear::GrowthModel;
+    let cfg = Config::preset("slab-discrete").unwrap();
+    let system = System::from_config(&cfg).unwrap();
+    let law = cfg.wear.law(&cfg.contact).unwrap();
+    let pt = system.track().periodic().unwrap();
+    let model = GrowthModel::new(&system, law);
+    for tol in [0.0, -1e-4, 1.0, f64::NAN] {
+        let e = model.rows_within(pt, 30.0, &[0.05], 2, tol).unwrap_err();
+        assert!(e.to_string().contains(SIDEBAND_TOLERANCE), "{tol}: {e}");
+    }
+}
