@@ -668,12 +668,21 @@ impl<'s> GrowthModel<'s> {
         let mut level = SIDEBAND_FIRST_LEVEL.min(m);
         loop {
             let h = self.harmonics_level(pt, v, wavelengths, level, self.table.as_ref())?;
-            // the rates of every P <= level from the same harmonics (the
-            // middle ones), and the change each sideband brings
-            let rates: Vec<Vec<f64>> = (1..=level)
-                .map(|p| self.level_rates(&h, wavelengths, c_at(p), &q_p, p))
+            // the rows of every P <= level from the same harmonics (the
+            // middle ones), and the change each sideband brings; at
+            // level = M <= 2 there is no P < M to check (P = M)
+            let from = if level == m && m <= 2 { m } else { 1 };
+            let rows: Vec<Vec<(f64, Complex64)>> = (from..=level)
+                .map(|p| {
+                    let responses = h.responses(self.system, wavelengths, c_at(p), p)?;
+                    Ok(self.rows_from(wavelengths, &responses, &q_p, p))
+                })
                 .collect::<Result<_, Error>>()?;
-            // changes[p - 2]: max |G_p - G_{p-1}| / max |G_p|, p = 2..=level
+            let rates: Vec<Vec<f64>> = rows
+                .iter()
+                .map(|r| r.iter().map(|x| x.0).collect())
+                .collect();
+            // changes[p - from - 1]: max |G_p - G_{p-1}| / max |G_p|
             let changes: Vec<f64> = rates
                 .windows(2)
                 .map(|w| match largest_change(&w[0], &w[1]) {
@@ -682,23 +691,22 @@ impl<'s> GrowthModel<'s> {
                     d => d / largest(&w[1]),
                 })
                 .collect();
-            let pass = (2..=level).find(|&p| changes[p - 2] <= tol);
+            let change = |p: usize| (p > from).then(|| changes[p - from - 1]);
+            let pass = (from + 1..=level).find(|&p| change(p).is_some_and(|c| c <= tol));
             if let Some(p) = pass.or((level == m).then_some(m)) {
-                let responses = h.responses(self.system, wavelengths, c_at(p), p)?;
                 return Ok(SidebandRows {
-                    rows: self.rows_from(wavelengths, &responses, &q_p, p),
+                    rows: rows.into_iter().nth(p - from).unwrap_or_default(),
                     sidebands: p,
-                    change: (p >= 2).then(|| changes[p - 2]),
+                    change: change(p),
                     tabled: h.tabled,
                     mean: h.mean(wavelengths.len()),
                 });
             }
             // the next level from the decay of the last two changes
-            let last = changes[level - 2];
-            let rho = if level >= 3 && changes[level - 3] > 0.0 {
-                (last / changes[level - 3]).min(SIDEBAND_DECAY_MAX)
-            } else {
-                SIDEBAND_DECAY_MAX
+            let last = change(level).unwrap_or(0.0);
+            let rho = match change(level - 1) {
+                Some(c) if c > 0.0 => (last / c).min(SIDEBAND_DECAY_MAX),
+                _ => SIDEBAND_DECAY_MAX,
             };
             let mut next = level + 1;
             let mut d = last * rho;
@@ -708,25 +716,6 @@ impl<'s> GrowthModel<'s> {
             }
             level = next;
         }
-    }
-
-    /// The growth rates with `p <= level.p` sidebands from the harmonics of
-    /// `level` (the middle ones), the compliance coefficients `c` of `p` and
-    /// the parametric force `q_p` (N).
-    fn level_rates(
-        &self,
-        level: &HarmonicsLevel,
-        wavelengths: &[f64],
-        c: &[Complex64],
-        q_p: &[f64],
-        p: usize,
-    ) -> Result<Vec<f64>, Error> {
-        let responses = level.responses(self.system, wavelengths, c, p)?;
-        Ok(self
-            .rows_from(wavelengths, &responses, q_p, p)
-            .into_iter()
-            .map(|r| r.0)
-            .collect())
     }
 
     /// [`sideband_growth_rate`] and `D_0 / r^` of every wavelength from its
