@@ -518,7 +518,7 @@ fn table_rows_match_the_exact_rows_on_the_discrete_presets() {
 /// `DEFAULT_SIDEBAND_TOLERANCE` of the row's largest `|G|` (the
 /// left-out sidebands change `G` by less than the last one kept), both with
 /// the exact harmonics (the table is checked above). slab-discrete has
-/// `M = 2` by its accuracy: with `M = 4` given the rule has room to choose.
+/// `M = 2` by its accuracy: with `M = 5` given the rule has room to choose.
 #[test]
 fn sideband_rule_rows_match_p_equal_m_on_ballasted_discrete() {
     sideband_rule_rows(&[
@@ -530,8 +530,8 @@ fn sideband_rule_rows_match_p_equal_m_on_ballasted_discrete() {
 #[test]
 fn sideband_rule_rows_match_p_equal_m_on_slab_discrete() {
     sideband_rule_rows(&[
-        ("slab-discrete", Some(4), 30.0),
-        ("slab-discrete", Some(4), 90.0),
+        ("slab-discrete", Some(5), 30.0),
+        ("slab-discrete", Some(5), 90.0),
     ]);
 }
 

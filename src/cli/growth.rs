@@ -65,7 +65,8 @@ pub(super) fn with_filter(model: GrowthModel<'_>, filter: ContactFilter) -> Grow
     }
 }
 
-/// The force transfer of `growth` and `wear-loop` on a discrete track: the
+/// The force transfer of `wear-loop` on a discrete track (and of `growth`,
+/// with its sideband rule, [`growth_transfer`]): the
 /// sidebands of docs/model.md §11.5 with `P = M`, `M` as the time domain
 /// chooses it (`solver.track_harmonics`, else the smallest meeting
 /// `solver.track_harmonics_tolerance`).

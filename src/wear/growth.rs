@@ -38,6 +38,10 @@
 //! [`KERNEL_FORCE_TOLERANCE`]); the rows agree with the exact ones to
 //! about 1e-6 of the row's largest `|G|` (tests/wear.rs). Without it every
 //! frequency is one quadrature and the rates are those of the exact model.
+//! The map of `wheelrail growth` also takes per velocity the stated-accuracy
+//! number of sidebands `P <= M` (`sideband_tolerance`,
+//! [`DEFAULT_SIDEBAND_TOLERANCE`], the rule of [`GrowthModel::velocity_row`]):
+//! on ballasted-discrete `P = 3..5` instead of `M = 9..13`.
 
 use num_complex::Complex64;
 use rayon::prelude::*;
