@@ -436,10 +436,13 @@ pub fn parametric_harmonic_balance(
             .collect();
         let mut jac = t.clone();
         let mut res = DVector::<Complex64>::zeros(nn);
+        // the compliance's coefficients depend on mm - n only, |mm - n| <= 2P:
+        // each computed once
+        let flex_c: Vec<Complex64> = (-2 * pi..=2 * pi).map(|k| coeff(&flex, k)).collect();
         for (i, &mm) in idx.iter().enumerate() {
             res[i] = coeff(&delta_h, mm) + drive[i] + (t.row(i) * &d)[0];
             for (j, &n) in idx.iter().enumerate() {
-                jac[(i, j)] += coeff(&flex, mm - n);
+                jac[(i, j)] += flex_c[(mm - n + 2 * pi) as usize];
             }
         }
         let step = solve(jac, -res)?;
