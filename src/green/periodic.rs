@@ -42,6 +42,7 @@ use rustfft::FftPlanner;
 
 use super::{sinc2, GreenOptions};
 use crate::error::{Error, NumericalError};
+use crate::track::discrete::table::{HarmonicsTable, TableOptions, DEFAULT_TABLE_TOLERANCE};
 use crate::track::{PeriodicTrack, ShortTimeStart, Track};
 
 const TWO_PI: f64 = 2.0 * PI;
@@ -124,6 +125,10 @@ pub struct PeriodicDiagnostics {
     /// Worst error of the high-frequency interpolant at its check points,
     /// relative to `|alpha_0|` there.
     pub interpolation_error: f64,
+    /// The largest checked error of the exact band's table, relative to
+    /// `max_p |alpha_p|` at its test points (0 without a table,
+    /// [`HarmonicsEvaluation::Table`]).
+    pub table_error: f64,
 }
 
 /// The moving-contact kernels of a periodic track for one velocity and time
@@ -161,10 +166,45 @@ pub enum HarmonicsEvaluation {
     /// integrand is not, since its peaks move with `Omega + k V`).
     Grid,
     /// One [`PeriodicTrack::receptance_harmonics`] per frequency, in
-    /// parallel: the default.
-    #[default]
+    /// parallel.
     PerFrequency,
+    /// The default: the exact band from a checked
+    /// [`HarmonicsTable`] on `[0, max(exact_up_to_hz, 2 f_pp)]` (piecewise
+    /// Chebyshev, its nodes and test points one quadrature each, in
+    /// parallel) to [`PERIODIC_TABLE_TOLERANCE`], instead of one
+    /// quadrature per frequency of the FFT grid (whose spacing halves with
+    /// every doubling of the FFT period); the band above from a second
+    /// table in `ln W` ([`PERIODIC_HIGH_TABLE_TOLERANCE`]) sampled on the
+    /// finest geometric grid ([`MAX_POINTS_PER_OCTAVE`]), whose cubic is
+    /// checked against fresh quadratures as the grid of quadratures is.
+    /// A table that does not converge leaves its band to
+    /// [`Self::PerFrequency`] (the results then are those of that mode).
+    #[default]
+    Table,
 }
+
+/// Relative tolerance of the exact band's [`HarmonicsTable`]
+/// ([`HarmonicsEvaluation::Table`]), of `max_p |alpha_p|` at its test
+/// points: the table's own default, the quadrature's actual error (about
+/// 1e-6 of `|alpha_0|`; a tighter table chases the quadrature's noise).
+/// Measured on `slab-discrete` at 84 m/s, 30 um / 80 mm, M = 8: the table
+/// instead of one quadrature per frequency moved `Q_max` by
+/// (see the tests) relative, below the 1e-6 of the harmonic-count criterion.
+pub const PERIODIC_TABLE_TOLERANCE: f64 = DEFAULT_TABLE_TOLERANCE;
+
+/// Relative tolerance of the table of the harmonics above the exact band
+/// ([`HarmonicsEvaluation::Table`], in `ln W`), of `max_p |alpha_p|` at its
+/// test points: a tenth of [`PERIODIC_INTERPOLATION_TOLERANCE`], so that
+/// the table and the cubic on the finest geometric grid
+/// ([`MAX_POINTS_PER_OCTAVE`], sampled from the table) together meet the
+/// check of the geometric grid against fresh quadratures.
+pub const PERIODIC_HIGH_TABLE_TOLERANCE: f64 = 1e-6;
+
+/// Polynomial degree per panel of the table above the exact band (in
+/// `ln W` the harmonics are smooth over octaves; measured on
+/// `slab-discrete` at 84 m/s, M = 8, 3..202 kHz: 297 quadratures at degree
+/// 17 against 321 at the default 11).
+pub const PERIODIC_HIGH_TABLE_DEGREE: usize = 17;
 
 /// The harmonics at each frequency of `omegas` (rad/s, >= 0, ascending), in
 /// parallel.
@@ -177,7 +217,7 @@ fn evaluate_all(
 ) -> Result<Vec<Vec<Complex64>>, Error> {
     match how {
         HarmonicsEvaluation::Grid => pt.receptance_harmonics_grid(omegas, v, m),
-        HarmonicsEvaluation::PerFrequency => omegas
+        HarmonicsEvaluation::PerFrequency | HarmonicsEvaluation::Table => omegas
             .par_iter()
             .map(|&w| pt.receptance_harmonics(w, v, m))
             .collect(),
@@ -200,6 +240,130 @@ fn cubic_ln_row(
     for (o, p) in out.iter_mut().zip(ps) {
         *o = y0[p] * l0 + y1[p] * l1 + y2[p] * l2 + y3[p] * l3;
     }
+}
+
+/// The geometric grid's first node `ln W_0` (below `ln w_u` by two steps
+/// `h`), its step `h = ln 2 / MAX_POINTS_PER_OCTAVE` and its node count up
+/// to two steps above `ln w_top` (`w_u`, `w_top` rad/s).
+fn finest_geometric_grid(w_u: f64, w_top: f64) -> (f64, f64, usize) {
+    let h = std::f64::consts::LN_2 / MAX_POINTS_PER_OCTAVE as f64;
+    let ln0 = w_u.ln() - 2.0 * h;
+    let npts = ((w_top.ln() + 2.0 * h - ln0) / h).ceil() as usize + 1;
+    (ln0, h, npts)
+}
+
+/// The tables of [`HarmonicsEvaluation::Table`]: the exact band `[0, w_u]`
+/// (linear in `W`, [`PERIODIC_TABLE_TOLERANCE`]) and the band above over
+/// the finest geometric grid (in `ln W`, [`PERIODIC_HIGH_TABLE_TOLERANCE`],
+/// [`PERIODIC_HIGH_TABLE_DEGREE`]), and the quadratures they took (also
+/// when they failed); `None` if either cannot be built (it does not
+/// converge within its budget: the caller evaluates one quadrature per
+/// frequency instead).
+#[allow(clippy::type_complexity)]
+fn band_tables(
+    pt: &dyn PeriodicTrack,
+    v: f64,
+    m: usize,
+    w_u: f64,
+    w_top: f64,
+) -> (Option<(HarmonicsTable, HarmonicsTable)>, usize) {
+    let nh = 2 * m + 1;
+    let mut evals = 0usize;
+    let mut counted = |ws: &[f64], log: bool| {
+        evals += ws.len();
+        let w: Vec<f64> = if log {
+            ws.iter().map(|u| u.exp()).collect()
+        } else {
+            ws.to_vec()
+        };
+        evaluate_all(pt, &w, v, m, HarmonicsEvaluation::PerFrequency)
+    };
+    let lo = HarmonicsTable::new(
+        0.0,
+        w_u,
+        nh,
+        &TableOptions::with_tolerance(PERIODIC_TABLE_TOLERANCE),
+        |ws| counted(ws, false),
+    );
+    let (ln0, h, npts) = finest_geometric_grid(w_u, w_top);
+    let hi = lo.as_ref().ok().map(|_| {
+        HarmonicsTable::new(
+            ln0,
+            ln0 + (npts - 1) as f64 * h,
+            nh,
+            &TableOptions {
+                degree: PERIODIC_HIGH_TABLE_DEGREE,
+                ..TableOptions::with_tolerance(PERIODIC_HIGH_TABLE_TOLERANCE)
+            },
+            |us| counted(us, true),
+        )
+    });
+    match (lo, hi) {
+        (Ok(lo), Some(Ok(hi))) => (Some((lo, hi)), evals),
+        _ => (None, evals),
+    }
+}
+
+/// Check points of the geometric grid's interpolant: this many, spread
+/// over its nodes, each half way between two nodes.
+const GEOMETRIC_CHECK_POINTS: usize = 24;
+
+/// The scaled remainders on the finest geometric grid from the table `hi`
+/// (in `ln W`), checked as the grid of quadratures is: the cubic on it
+/// against fresh quadratures half way between nodes, to
+/// [`PERIODIC_INTERPOLATION_TOLERANCE`] of `|alpha_0|`. Returns the node
+/// values, `ln W_0`, the step, the worst checked error and the
+/// quadratures of the check.
+///
+/// # Errors
+/// A failed quadrature; [`NumericalError::CheckFailed`] if the check is
+/// missed.
+#[allow(clippy::type_complexity)]
+fn geo_from_table(
+    pt: &dyn PeriodicTrack,
+    hi: &HarmonicsTable,
+    start: &dyn ShortTimeStart,
+    w_u: f64,
+    w_top: f64,
+    v: f64,
+    m: usize,
+) -> Result<(Vec<Vec<Complex64>>, f64, f64, f64, usize), Error> {
+    let (ln0, h, npts) = finest_geometric_grid(w_u, w_top);
+    let (u_lo, u_hi) = hi.range();
+    let scaled = |u: f64| -> Result<Vec<Complex64>, Error> {
+        let w = u.exp();
+        let mut a = hi.evaluate(u.clamp(u_lo, u_hi))?;
+        a[m] -= start.receptance(w);
+        Ok(a.into_iter().map(|b| start.scale_remainder(b, w)).collect())
+    };
+    let geo_y: Vec<Vec<Complex64>> = (0..npts)
+        .into_par_iter()
+        .map(|j| scaled(ln0 + j as f64 * h))
+        .collect::<Result<_, _>>()?;
+    let check_w: Vec<f64> = (2..npts.saturating_sub(3))
+        .step_by((npts / GEOMETRIC_CHECK_POINTS).max(1))
+        .map(|j| (ln0 + (j as f64 + 0.5) * h).exp())
+        .collect();
+    let exact = evaluate_all(pt, &check_w, v, m, HarmonicsEvaluation::PerFrequency)?;
+    let mut worst: f64 = 0.0;
+    for (&w, a) in check_w.iter().zip(&exact) {
+        let scale = a[m].norm();
+        for (p, &ap) in a.iter().enumerate() {
+            let bp = if p == m { ap - start.receptance(w) } else { ap };
+            let y = cubic_ln(&geo_y, ln0, h, w, p);
+            worst = worst.max((start.unscale_remainder(y, w) - bp).norm() / scale);
+        }
+    }
+    if !(worst <= PERIODIC_INTERPOLATION_TOLERANCE) {
+        return Err(NumericalError::CheckFailed {
+            what: "periodic-track kernels (high-frequency table)",
+            detail: format!(
+                "relative error {worst:e} > {PERIODIC_INTERPOLATION_TOLERANCE:e} of |alpha_0|"
+            ),
+        }
+        .into());
+    }
+    Ok((geo_y, ln0, h, worst, check_w.len()))
 }
 
 impl PeriodicGreen {
@@ -268,68 +432,90 @@ impl PeriodicGreen {
         let w_of = |key: i64| (w_u.ln() + key as f64 * h_min).exp();
         let mut cache: std::collections::HashMap<i64, Vec<Complex64>> =
             std::collections::HashMap::new();
+        // the checked tables of the exact band and of the band above it
+        // (HarmonicsEvaluation::Table); a table that cannot be built to its
+        // tolerance (or misses the geometric grid's check) leaves that band
+        // to one quadrature per frequency
+        let tables = match how {
+            HarmonicsEvaluation::Table => {
+                let (t, e) = band_tables(pt, v, m, w_u, w_top);
+                evals += e;
+                t
+            }
+            _ => None,
+        };
+        let from_table = tables.as_ref().and_then(|(_, hi)| {
+            let r = geo_from_table(pt, hi, start.as_ref(), w_u, w_top, v, m);
+            if let Ok((_, _, _, _, e)) = &r {
+                evals += e;
+            }
+            r.ok()
+        });
         let mut ppo = PERIODIC_POINTS_PER_OCTAVE;
-        let (geo_y, ln0, h_ln, npts, worst_interp) = loop {
-            let stride = (MAX_POINTS_PER_OCTAVE / ppo) as i64;
-            let h_ln = std::f64::consts::LN_2 / ppo as f64;
-            let ln0 = w_u.ln() - 2.0 * h_ln;
-            let npts = ((w_top.ln() + 2.0 * h_ln - ln0) / h_ln).ceil() as usize + 1;
-            let node_key = |j: usize| (j as i64 - 2) * stride;
-            // check points half way between nodes
-            let check_keys: Vec<i64> = (2..npts.saturating_sub(3))
-                .step_by((npts / 24).max(1))
-                .map(|j| node_key(j) + stride / 2)
-                .collect();
-            let mut wanted: Vec<i64> = (0..npts)
-                .map(node_key)
-                .chain(check_keys.iter().copied())
-                .collect();
-            wanted.retain(|k| !cache.contains_key(k));
-            wanted.sort_unstable();
-            wanted.dedup();
-            let ws: Vec<f64> = wanted.iter().map(|&k| w_of(k)).collect();
-            let vals = evaluate_all(pt, &ws, v, m, how)?;
-            evals += vals.len();
-            for (k, a) in wanted.into_iter().zip(vals) {
-                cache.insert(k, a);
-            }
-            let geo_y: Vec<Vec<Complex64>> = (0..npts)
-                .map(|j| {
-                    let key = node_key(j);
-                    let w = w_of(key);
-                    remainder(w, &cache[&key])
-                        .into_iter()
-                        .map(|b| start.scale_remainder(b, w))
-                        .collect()
-                })
-                .collect();
-            let mut worst: f64 = 0.0;
-            for &key in &check_keys {
-                let w = w_of(key);
-                let a = &cache[&key];
-                let b = remainder(w, a);
-                let scale = a[m].norm();
-                for (p, bp) in b.iter().enumerate() {
-                    let y = cubic_ln(&geo_y, ln0, h_ln, w, p);
-                    let err = (start.unscale_remainder(y, w) - bp).norm() / scale;
-                    worst = worst.max(err);
+        let (geo_y, ln0, h_ln, worst_interp) = if let Some((y, ln0, h, worst, _)) = from_table {
+            (y, ln0, h, worst)
+        } else {
+            loop {
+                let stride = (MAX_POINTS_PER_OCTAVE / ppo) as i64;
+                let h_ln = std::f64::consts::LN_2 / ppo as f64;
+                let ln0 = w_u.ln() - 2.0 * h_ln;
+                let npts = ((w_top.ln() + 2.0 * h_ln - ln0) / h_ln).ceil() as usize + 1;
+                let node_key = |j: usize| (j as i64 - 2) * stride;
+                // check points half way between nodes
+                let check_keys: Vec<i64> = (2..npts.saturating_sub(3))
+                    .step_by((npts / 24).max(1))
+                    .map(|j| node_key(j) + stride / 2)
+                    .collect();
+                let mut wanted: Vec<i64> = (0..npts)
+                    .map(node_key)
+                    .chain(check_keys.iter().copied())
+                    .collect();
+                wanted.retain(|k| !cache.contains_key(k));
+                wanted.sort_unstable();
+                wanted.dedup();
+                let ws: Vec<f64> = wanted.iter().map(|&k| w_of(k)).collect();
+                let vals = evaluate_all(pt, &ws, v, m, how)?;
+                evals += vals.len();
+                for (k, a) in wanted.into_iter().zip(vals) {
+                    cache.insert(k, a);
                 }
-            }
-            if worst <= PERIODIC_INTERPOLATION_TOLERANCE {
-                break (geo_y, ln0, h_ln, npts, worst);
-            }
-            if ppo >= MAX_POINTS_PER_OCTAVE || !worst.is_finite() {
-                return Err(NumericalError::CheckFailed {
+                let geo_y: Vec<Vec<Complex64>> = (0..npts)
+                    .map(|j| {
+                        let key = node_key(j);
+                        let w = w_of(key);
+                        remainder(w, &cache[&key])
+                            .into_iter()
+                            .map(|b| start.scale_remainder(b, w))
+                            .collect()
+                    })
+                    .collect();
+                let mut worst: f64 = 0.0;
+                for &key in &check_keys {
+                    let w = w_of(key);
+                    let a = &cache[&key];
+                    let b = remainder(w, a);
+                    let scale = a[m].norm();
+                    for (p, bp) in b.iter().enumerate() {
+                        let y = cubic_ln(&geo_y, ln0, h_ln, w, p);
+                        let err = (start.unscale_remainder(y, w) - bp).norm() / scale;
+                        worst = worst.max(err);
+                    }
+                }
+                if worst <= PERIODIC_INTERPOLATION_TOLERANCE {
+                    break (geo_y, ln0, h_ln, worst);
+                }
+                if ppo >= MAX_POINTS_PER_OCTAVE || !worst.is_finite() {
+                    return Err(NumericalError::CheckFailed {
                     what: "periodic-track kernels (high-frequency interpolant)",
                     detail: format!(
                         "relative error {worst:e} > {PERIODIC_INTERPOLATION_TOLERANCE:e} of |alpha_0| with {ppo} points per octave"
                     ),
                 }
                 .into());
+                }
+                ppo *= 2;
             }
-            ppo *= 2;
         };
-        let _ = npts;
 
         let mut fft_len = ((opts.initial_window_s / dt).ceil() as usize)
             .next_power_of_two()
@@ -338,6 +524,9 @@ impl PeriodicGreen {
         let mut exact: Vec<Vec<Complex64>> = Vec::new();
         let mut prev_len = 0usize;
         let analytic = start.weights(dt, n);
+        // the exact band from its table (any grid spacing, so the
+        // doublings of the FFT period cost no further quadratures)
+        let table = tables.as_ref().map(|(lo, _)| lo);
         loop {
             let dw = TWO_PI / (fft_len as f64 * dt);
             let half = fft_len / 2;
@@ -347,8 +536,17 @@ impl PeriodicGreen {
                 .filter(|&k| !(refine > 1 && k % refine == 0 && k / refine < exact.len()))
                 .collect();
             let fresh_w: Vec<f64> = fresh_k.iter().map(|&k| k as f64 * dw).collect();
-            let fresh_v = evaluate_all(pt, &fresh_w, v, m, how)?;
-            evals += fresh_v.len();
+            let fresh_v = match table {
+                Some(t) => fresh_w
+                    .par_iter()
+                    .map(|&w| t.evaluate(w.min(w_u)))
+                    .collect::<Result<Vec<_>, _>>()?,
+                None => {
+                    let v = evaluate_all(pt, &fresh_w, v, m, how)?;
+                    evals += v.len();
+                    v
+                }
+            };
             let mut grid = vec![Vec::new(); k_u + 1];
             for k in 0..=k_u {
                 if refine > 1 && k % refine == 0 && k / refine < exact.len() {
@@ -515,6 +713,9 @@ impl PeriodicGreen {
                     tail_ratio,
                     harmonic_evaluations: evals,
                     interpolation_error: worst_interp,
+                    table_error: tables.as_ref().map_or(0.0, |(lo, hi)| {
+                        lo.max_checked_error().max(hi.max_checked_error())
+                    }),
                 },
             });
         }
