@@ -9,9 +9,10 @@
 //!   march of the parametric state, the sideband model);
 //! - `periodic/run_84/slab_same_step`: the continuous `slab` run at the
 //!   discrete run's time step and duration (the ratio's denominator);
-//! - `periodic/kernels_m8_84/{per_frequency,grid}`: the moving-contact
+//! - `periodic/kernels_m8_84/{table,per_frequency,grid}`: the moving-contact
 //!   kernels `PeriodicGreen` of the discrete run alone, the harmonics sampled
-//!   one quadrature per frequency (the default) or by the warm-started grid.
+//!   from checked tables (the default), one quadrature per frequency or by
+//!   the warm-started grid.
 //!
 //! `cargo bench --bench periodic`; `cargo test --benches` runs each once.
 
@@ -53,6 +54,7 @@ fn bench_periodic(c: &mut Criterion) {
     });
     let run = settings.resolve(&sys).expect("settings");
     for (name, how) in [
+        ("table", HarmonicsEvaluation::Table),
         ("per_frequency", HarmonicsEvaluation::PerFrequency),
         ("grid", HarmonicsEvaluation::Grid),
     ] {

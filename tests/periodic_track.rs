@@ -95,6 +95,74 @@ fn grid_kernels_agree_with_the_per_frequency_kernels() {
     assert_eq!(grid.weights(0).len(), reference.weights(0).len());
 }
 
+/// The kernels from the checked tables of the harmonics (the default,
+/// `HarmonicsEvaluation::Table`) and from one quadrature per frequency may
+/// differ by the tables' tolerance (1e-6 of `max_p |alpha_p|`) and the
+/// quadrature's error (about 1e-6); as weights, at most this fraction of
+/// the largest weight of `g_0` (measured 2.3e-8: the errors are spread
+/// over the spectrum, each weight sees their average).
+const TABLE_KERNEL_REL: f64 = 1e-6;
+
+/// The table and the per-frequency evaluation give the same kernels within
+/// [`TABLE_KERNEL_REL`] on the run of issue 12's performance target
+/// (`slab-discrete`, 84 m/s, `M = 8`, its own time step and length), the
+/// table with fewer than half the quadratures; the tables' checked errors
+/// meet their tolerances.
+#[test]
+fn table_kernels_agree_with_the_per_frequency_kernels() {
+    use wheelrail::green::periodic::{
+        PERIODIC_HIGH_TABLE_TOLERANCE, PERIODIC_INTERPOLATION_TOLERANCE, PERIODIC_TABLE_TOLERANCE,
+    };
+    let mut cfg = Config::preset("slab-discrete").unwrap();
+    cfg.solver.track_harmonics = Some(8.0);
+    let sys = System::from_config(&cfg).unwrap();
+    let run = RunSettings::from_config(&cfg).resolve(&sys).unwrap();
+    let m = 8;
+    let build = |how| {
+        let t = std::time::Instant::now();
+        let g = PeriodicGreen::with_evaluation(
+            sys.track(),
+            run.velocity,
+            run.dt,
+            run.steps,
+            m,
+            &GreenOptions::default(),
+            how,
+        )
+        .unwrap();
+        (g, t.elapsed().as_secs_f64())
+    };
+    let (table, t_table) = build(HarmonicsEvaluation::Table);
+    let (reference, t_ref) = build(HarmonicsEvaluation::PerFrequency);
+    let peak = reference
+        .weights(0)
+        .iter()
+        .map(|w| w.norm())
+        .fold(0.0, f64::max);
+    let mut worst: f64 = 0.0;
+    for p in -(m as i64)..=(m as i64) {
+        let (a, b) = (table.weights(p), reference.weights(p));
+        let zero = num_complex::Complex64::new(0.0, 0.0);
+        for i in 0..a.len().max(b.len()) {
+            let d = a.get(i).unwrap_or(&zero) - b.get(i).unwrap_or(&zero);
+            worst = worst.max(d.norm() / peak);
+        }
+    }
+    let (dt, dr) = (table.diagnostics(), reference.diagnostics());
+    eprintln!(
+        "table vs per-frequency kernels: {worst:e} of the peak weight; table {t_table:.3} s \
+         ({} evaluations, checked error {:e}, interpolant {:e}), per frequency {t_ref:.3} s ({})",
+        dt.harmonic_evaluations, dt.table_error, dt.interpolation_error, dr.harmonic_evaluations
+    );
+    assert!(worst <= TABLE_KERNEL_REL, "{worst:e}");
+    assert!(worst > 0.0, "the two evaluations are not independent");
+    assert!(2 * dt.harmonic_evaluations < dr.harmonic_evaluations);
+    assert!(dt.table_error > 0.0);
+    assert!(dt.table_error <= PERIODIC_TABLE_TOLERANCE.max(PERIODIC_HIGH_TABLE_TOLERANCE));
+    assert!(dt.interpolation_error <= PERIODIC_INTERPOLATION_TOLERANCE);
+    assert_eq!(table.weights(0).len(), reference.weights(0).len());
+}
+
 /// The discrete track with the per-length values fixed tends to the
 /// continuous one as `L -> 0`: the bay-averaged moving receptance
 /// `alpha_0(Omega, V)` (what the kernel `g_0` transforms) deviates by

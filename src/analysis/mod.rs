@@ -288,6 +288,57 @@ pub fn steady_state_fitted(
     tol: f64,
     duration_name: &str,
 ) -> Result<SteadyState, Error> {
+    steady_state_within(rec, period, fit_period, q0, tol, duration_name, FIT_CYCLES)
+}
+
+/// Whole common periods the fit of the periodic track uses at least
+/// ([`steady_state_periodic`]): over whole common periods the
+/// support-passing components are orthogonal to the fitted harmonics up to
+/// the leakage of the window's rounding to whole samples (at most one
+/// sample per period), which more periods divide; with 4 the force
+/// fundamental moved by 1.0e-6 relative from the fit over 40 common
+/// periods (measured on `slab-discrete` at 84 m/s, 30 um / 80 mm, M = 8:
+/// 46625.748 -> 46625.796 N; `fd_gap_relative` 0.027793 -> 0.027792).
+pub const PERIODIC_FIT_PERIODS: usize = 4;
+
+/// [`steady_state_fitted`] on a periodic track, whose common period
+/// `period` (s) holds many corrugation periods `fit_period` (s): the fit
+/// takes the whole common periods that cover the continuous track's
+/// [`FIT_CYCLES`] corrugation periods, at least [`PERIODIC_FIT_PERIODS`]
+/// (not 64 common periods: the steady window is periodic to within the
+/// tolerance, so they add cost, not accuracy). The steady state itself
+/// (extrema, start, residual) is found as by [`steady_state_fitted`].
+///
+/// # Errors
+/// As [`steady_state`].
+pub fn steady_state_periodic(
+    rec: &Record,
+    period: f64,
+    fit_period: f64,
+    q0: f64,
+    tol: f64,
+    duration_name: &str,
+) -> Result<SteadyState, Error> {
+    let cover = (FIT_CYCLES as f64 * fit_period / period).ceil();
+    let periods = if cover.is_finite() && cover >= 1.0 {
+        (cover as usize).clamp(PERIODIC_FIT_PERIODS, FIT_CYCLES)
+    } else {
+        FIT_CYCLES
+    };
+    steady_state_within(rec, period, fit_period, q0, tol, duration_name, periods)
+}
+
+/// [`steady_state_fitted`] with the fit over at most `fit_cycles` (>= 1)
+/// of the last steady cycles of `period`.
+fn steady_state_within(
+    rec: &Record,
+    period: f64,
+    fit_period: f64,
+    q0: f64,
+    tol: f64,
+    duration_name: &str,
+    fit_cycles: usize,
+) -> Result<SteadyState, Error> {
     let n = rec.q.len();
     let dt = rec.dt;
     let duration = n.saturating_sub(1) as f64 * dt;
@@ -371,7 +422,7 @@ pub fn steady_state_fitted(
         .iter()
         .map(|e| e.1)
         .fold(f64::INFINITY, f64::min);
-    let (fa, _) = range(total_cycles - steady_cycles.min(FIT_CYCLES));
+    let (fa, _) = range(total_cycles - steady_cycles.min(fit_cycles.max(1)));
     let t: Vec<f64> = (fa..b).map(|i| i as f64 * dt).collect();
     let omega = 2.0 * std::f64::consts::PI / fit_period;
     let dq: Vec<f64> = rec.q[fa..b].iter().map(|q| q - q0).collect();
@@ -537,6 +588,62 @@ mod tests {
         // quartic error ~ (w h)^5 / 5! ~ 3e-7
         assert!((v - 1.0).abs() < 1e-6, "{v}");
         assert!(y[20] < v);
+    }
+
+    /// The fundamental of a record with support-passing components, fitted
+    /// over [`PERIODIC_FIT_PERIODS`] common periods, against its exact
+    /// value: the leakage of the components that are not fitted (the
+    /// window rounded to whole samples) is below this (relative; measured
+    /// in the test's message).
+    const PERIODIC_FIT_REL: f64 = 1e-5;
+
+    /// The periodic track's fit takes a few common periods and still finds
+    /// the fundamental; with one period for both (a continuous track) it is
+    /// the continuous fit bit for bit.
+    #[test]
+    fn periodic_fit_over_a_few_common_periods() {
+        let (dt, q0) = (7.5e-6, 70_000.0);
+        let (f, f_l) = (1050.0, 84.0 / 0.65);
+        // 1050 / f_l = 65 / 8: the common period is 8 support passings
+        let period = 8.0 / f_l;
+        let n = (45.0 * period / dt) as usize;
+        let fund = Complex64::from_polar(40_000.0, 0.7);
+        let w = 2.0 * std::f64::consts::PI * f;
+        let wl = 2.0 * std::f64::consts::PI * f_l;
+        let q: Vec<f64> = (0..n)
+            .map(|i| {
+                let t = i as f64 * dt;
+                q0 + (fund * Complex64::from_polar(1.0, w * t)).re
+                    + 1_300.0 * (wl * t).cos()
+                    + 6_000.0 * ((w + wl) * t + 0.3).cos()
+            })
+            .collect();
+        let delta = vec![1e-4; n];
+        let z: Vec<f64> = q.iter().map(|x| 1e-9 * (x - q0)).collect();
+        let rec = Record {
+            dt,
+            q: &q,
+            delta: &delta,
+            z_wheel: &z,
+            z_rail: &z,
+        };
+        let few = steady_state_periodic(&rec, period, 1.0 / f, q0, 1e-6, "d").unwrap();
+        let all = steady_state_fitted(&rec, period, 1.0 / f, q0, 1e-6, "d").unwrap();
+        let e_few = (few.force_fundamental - fund).norm() / fund.norm();
+        let e_all = (all.force_fundamental - fund).norm() / fund.norm();
+        eprintln!(
+            "fundamental over {PERIODIC_FIT_PERIODS} periods {e_few:e}, over {} {e_all:e}",
+            all.cycles.min(FIT_CYCLES)
+        );
+        assert!(e_few <= PERIODIC_FIT_REL, "{e_few:e}");
+        assert_eq!(few.q_max, all.q_max);
+        // one period for both: the continuous fit
+        let one = |f: fn(&Record, f64, f64, f64, f64, &str) -> Result<SteadyState, Error>| {
+            f(&rec, period, period, q0, 1e-6, "d").unwrap()
+        };
+        let (a, b) = (one(steady_state_periodic), one(steady_state_fitted));
+        assert_eq!(a.force_fundamental, b.force_fundamental);
+        assert_eq!(a.rail_fundamental, b.rail_fundamental);
     }
 
     #[test]

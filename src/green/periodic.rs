@@ -771,11 +771,14 @@ impl PeriodicGreen {
     /// The quasi-static rail deflection under the constant load `q0` (N) at
     /// `t` (s), without its mean `q0 alpha_0(0, V)`, m.
     pub fn quasi_static_variation(&self, q0: f64, t: f64) -> f64 {
-        let m = self.m as i64;
+        // e^{i p Omega_L t} as powers of e^{i Omega_L t} (rounding grows
+        // like p ulp, far below the 1e-6 of the kernels)
+        let z = Complex64::from_polar(1.0, self.omega_l * t);
+        let mut e = z;
         let mut s = 0.0;
-        for p in 1..=m {
-            let e = Complex64::from_polar(1.0, p as f64 * self.omega_l * t);
-            s += 2.0 * (self.quasi_static[(m + p) as usize] * e).re;
+        for a in &self.quasi_static[self.m + 1..] {
+            s += 2.0 * (a * e).re;
+            e *= z;
         }
         q0 * s
     }

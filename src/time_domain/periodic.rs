@@ -30,7 +30,19 @@ pub struct PeriodicResponse<E: CausalConvolution> {
     g0: Vec<Complex64>,
     /// `Omega_L dt`, rad.
     phase_step: f64,
+    /// `e^{i Omega_L dt}`.
+    step_rotation: Complex64,
+    /// `e^{i Omega_L t_n}` at the current step `n = len()`, carried by the
+    /// rotation recurrence (re-computed every [`ROTATION_RENORMALISE`]
+    /// steps).
+    rotation_now: Complex64,
 }
+
+/// The support-passing rotation `e^{i Omega_L t_n}` of the march is carried
+/// from step to step by one complex product and computed afresh (sine and
+/// cosine) every this many steps: the product's rounding (a few ulp per
+/// step, in modulus and phase) stays below 1e-13 in between.
+pub const ROTATION_RENORMALISE: usize = 1024;
 
 impl<E: CausalConvolution> PeriodicResponse<E> {
     /// The response from the engines (built on the kernels named above),
@@ -49,13 +61,20 @@ impl<E: CausalConvolution> PeriodicResponse<E> {
             harmonics,
             g0,
             phase_step,
+            step_rotation: Complex64::from_polar(1.0, phase_step),
+            rotation_now: Complex64::new(1.0, 0.0),
         }
     }
 
-    /// `e^{i Omega_L t_n}`.
+    /// `e^{i Omega_L t_n}`: the recurrence's value at the current step,
+    /// else by sine and cosine.
     #[inline]
     fn rotation(&self, n: usize) -> Complex64 {
-        Complex64::from_polar(1.0, self.phase_step * n as f64)
+        if n == self.base.len() {
+            self.rotation_now
+        } else {
+            Complex64::from_polar(1.0, self.phase_step * n as f64)
+        }
     }
 }
 
@@ -89,6 +108,12 @@ impl<E: CausalConvolution> ContactResponse for PeriodicResponse<E> {
             re.push(dq)?;
             im.push(dq)?;
         }
+        let n = self.base.len();
+        self.rotation_now = if n.is_multiple_of(ROTATION_RENORMALISE) {
+            Complex64::from_polar(1.0, self.phase_step * n as f64)
+        } else {
+            self.rotation_now * self.step_rotation
+        };
         Ok(())
     }
 
@@ -102,6 +127,7 @@ impl<E: CausalConvolution> ContactResponse for PeriodicResponse<E> {
             re.reset();
             im.reset();
         }
+        self.rotation_now = Complex64::new(1.0, 0.0);
     }
 }
 
@@ -260,4 +286,69 @@ pub(super) fn harmonic_plan(kernel: &[f64], capacity: usize) -> Result<FastConvo
         }
         .into()
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::convolution::DirectConvolution;
+
+    /// The recurrence's rotation against sine and cosine, relative (a few
+    /// ulp per step over [`ROTATION_RENORMALISE`] steps).
+    const ROTATION_REL: f64 = 1e-12;
+
+    /// The compliance and history of the march, with the rotation carried
+    /// by the recurrence, match the same sums with `e^{i Omega_L t_n}` by
+    /// sine and cosine at every step of a long march (across several
+    /// re-computations), and after a reset.
+    #[test]
+    fn rotation_recurrence_matches_sine_and_cosine() {
+        let steps = 3 * ROTATION_RENORMALISE + 17;
+        let padded = |w: &[f64]| {
+            let mut k = w.to_vec();
+            k.resize(steps, 0.0);
+            k
+        };
+        let kernel = padded(&[2e-9, 1e-9, 5e-10]);
+        let parts = (
+            padded(&[1e-10, -2e-11, 0.0]),
+            padded(&[3e-11, 4e-11, 1e-11]),
+        );
+        let phase_step = 0.0123;
+        let g0 = vec![Complex64::new(parts.0[0], parts.1[0])];
+        let build = || {
+            PeriodicResponse::new(
+                DirectConvolution::new(&kernel, steps).unwrap(),
+                kernel[0],
+                vec![(
+                    DirectConvolution::new(&parts.0, steps).unwrap(),
+                    DirectConvolution::new(&parts.1, steps).unwrap(),
+                )],
+                g0.clone(),
+                phase_step,
+            )
+        };
+        let mut r = build();
+        let mut worst: f64 = 0.0;
+        for pass in 0..2 {
+            for n in 0..steps {
+                let z = Complex64::from_polar(1.0, phase_step * n as f64);
+                let c = kernel[0] + 2.0 * (z * g0[0]).re;
+                let h = {
+                    let (re, im) = &r.harmonics[0];
+                    r.base.history() + 2.0 * (z * Complex64::new(re.history(), im.history())).re
+                };
+                worst = worst.max((r.compliance(n) - c).abs() / c.abs());
+                worst = worst.max((r.history() - h).abs() / c.abs() / 1e3);
+                assert!((r.rotation(n) - z).norm() <= ROTATION_REL, "step {n}");
+                r.push(1e3 * ((n % 7) as f64 - 3.0)).unwrap();
+            }
+            if pass == 0 {
+                r.reset();
+            }
+        }
+        assert!(worst <= ROTATION_REL, "{worst:e}");
+        // a step other than the current one is computed afresh
+        assert_eq!(r.rotation(5), Complex64::from_polar(1.0, phase_step * 5.0));
+    }
 }

@@ -13,7 +13,9 @@ pub use super::periodic::{ParametricRun, SmoothRail};
 pub use super::results::{RunResult, RunSummary, TimeHistory, TransientResult};
 use super::settings::ResolvedRun;
 use super::{Engine, ParametricState, RunSettings};
-use crate::analysis::{steady_state_fitted, transient_stats, Record, SteadyMonitor};
+use crate::analysis::{
+    steady_state_fitted, steady_state_periodic, transient_stats, Record, SteadyMonitor,
+};
 use crate::convolution::{DirectConvolution, FastConvolution, FastConvolutionPlan};
 use crate::error::{Error, NumericalError};
 use crate::excitation::{Excitation, HarmonicCorrugation};
@@ -223,9 +225,9 @@ impl<'s> Solver<'s> {
             let mut harmonics = Vec::new();
             let mut harmonic_plans = Vec::new();
             if let Some(pg) = &self.periodic {
-                for p in 1..=pg.harmonics() as i64 {
-                    // the kernel parts over the capacity (zero beyond the
-                    // support, which is all that is stored)
+                // the kernel parts over the capacity (zero beyond the
+                // support, which is all that is stored)
+                let parts = |p: i64| {
                     let w = pg.weights(p);
                     let len = w.len().min(capacity);
                     let mut re = vec![0.0; capacity];
@@ -234,13 +236,22 @@ impl<'s> Solver<'s> {
                         *r = z.re;
                         *i = z.im;
                     }
-                    if self.run.engine == Engine::Fast {
-                        // the plan keeps what it needs; the parts are dropped
-                        harmonic_plans
-                            .push((harmonic_plan(&re, capacity)?, harmonic_plan(&im, capacity)?));
-                    } else {
-                        harmonics.push((re, im));
-                    }
+                    (re, im)
+                };
+                let m = pg.harmonics() as i64;
+                if self.run.engine == Engine::Fast {
+                    // the plans in parallel (each is deterministic); a plan
+                    // keeps what it needs, the parts are dropped
+                    use rayon::prelude::*;
+                    harmonic_plans = (1..=m)
+                        .into_par_iter()
+                        .map(|p| {
+                            let (re, im) = parts(p);
+                            Ok((harmonic_plan(&re, capacity)?, harmonic_plan(&im, capacity)?))
+                        })
+                        .collect::<Result<Vec<_>, Error>>()?;
+                } else {
+                    harmonics = (1..=m).map(parts).collect();
                 }
             }
             stages.push(Arc::new(Stage {
@@ -447,7 +458,11 @@ impl<'s> Solver<'s> {
         };
         let q0 = m.q0;
         let fit_period = 1.0 / r.excitation_hz;
-        let ss = steady_state_fitted(
+        let steady = match self.periodic {
+            None => steady_state_fitted,
+            Some(_) => steady_state_periodic,
+        };
+        let ss = steady(
             &rec,
             1.0 / f_rep,
             fit_period,
@@ -596,7 +611,7 @@ impl<'s> Solver<'s> {
             z_wheel: &history.z_wheel,
             z_rail: &history.z_rail,
         };
-        let steady = steady_state_fitted(
+        let steady = steady_state_periodic(
             &rec,
             1.0 / f_rep,
             fit_period,
