@@ -187,9 +187,13 @@ pub enum HarmonicsEvaluation {
 /// ([`HarmonicsEvaluation::Table`]), of `max_p |alpha_p|` at its test
 /// points: the table's own default, the quadrature's actual error (about
 /// 1e-6 of `|alpha_0|`; a tighter table chases the quadrature's noise).
-/// Measured on `slab-discrete` at 84 m/s, 30 um / 80 mm, M = 8: the table
-/// instead of one quadrature per frequency moved `Q_max` by
-/// (see the tests) relative, below the 1e-6 of the harmonic-count criterion.
+/// Measured on `slab-discrete` at 84 m/s, 30 um / 80 mm, M = 8, dt = 7.5 us:
+/// the tables (both bands) instead of one quadrature per frequency moved the
+/// kernels' weights by 2.3e-8 of the largest, `Q_max` by 1.5e-9 relative
+/// (134712.81830 -> 134712.81850 N) and `Q_min` by 1.2e-8 of `Q_max`, far
+/// below the 1e-6 of the harmonic-count criterion; 1100 quadratures
+/// instead of 2284. A tolerance of 1e-5 would take 489 instead of 777 in
+/// the exact band.
 pub const PERIODIC_TABLE_TOLERANCE: f64 = DEFAULT_TABLE_TOLERANCE;
 
 /// Relative tolerance of the table of the harmonics above the exact band
