@@ -638,10 +638,8 @@ mod tests {
         assert!(e_few <= PERIODIC_FIT_REL, "{e_few:e}");
         assert_eq!(few.q_max, all.q_max);
         // one period for both: the continuous fit
-        let one = |f: fn(&Record, f64, f64, f64, f64, &str) -> Result<SteadyState, Error>| {
-            f(&rec, period, period, q0, 1e-6, "d").unwrap()
-        };
-        let (a, b) = (one(steady_state_periodic), one(steady_state_fitted));
+        let a = steady_state_periodic(&rec, period, period, q0, 1e-6, "d").unwrap();
+        let b = steady_state_fitted(&rec, period, period, q0, 1e-6, "d").unwrap();
         assert_eq!(a.force_fundamental, b.force_fundamental);
         assert_eq!(a.rail_fundamental, b.rail_fundamental);
     }
