@@ -19,6 +19,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
+use rayon::prelude::*;
 
 use crate::error::{Error, NumericalError, ParameterError};
 use crate::system::System;
@@ -360,7 +361,9 @@ pub fn parametric_harmonic_balance(
     for k in 1..=m {
         qs[m - k] = qs[m + k].conj();
     }
+    // one quadrature per harmonic, independent: in parallel (same values)
     let positive: Vec<Vec<Complex64>> = (1..=pi)
+        .into_par_iter()
         .map(|n| pt.receptance_harmonics(n as f64 * omega_l, v, m))
         .collect::<Result<_, _>>()?;
     // alpha_d(n Omega_L), |d| <= M
