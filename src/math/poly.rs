@@ -48,6 +48,19 @@ pub fn eval_scale(p: &[Complex64], z: Complex64) -> f64 {
     acc
 }
 
+/// [`eval_scale`] with the coefficients' magnitudes `|c_j|` given (the
+/// same value: one `hypot` per coefficient per polynomial instead of per
+/// point).
+#[inline]
+fn eval_scale_with(abs_p: &[f64], z: Complex64) -> f64 {
+    let r = z.norm();
+    let mut acc = 0.0;
+    for c in abs_p.iter().rev() {
+        acc = acc * r + c;
+    }
+    acc
+}
+
 /// Product of two polynomials, written into `out` (cleared first).
 pub fn mul_into(a: &[Complex64], b: &[Complex64], out: &mut Vec<Complex64>) {
     out.clear();
@@ -74,11 +87,16 @@ fn effective_degree(p: &[Complex64]) -> usize {
 /// Relative residual of a root.
 #[inline]
 fn residual(p: &[Complex64], z: Complex64) -> f64 {
-    let s = eval_scale(p, z);
-    if s == 0.0 {
+    residual_of(eval(p, z), eval_scale(p, z))
+}
+
+/// `|p(z)| / scale`, 0 where the scale is 0.
+#[inline]
+fn residual_of(value: Complex64, scale: f64) -> f64 {
+    if scale == 0.0 {
         0.0
     } else {
-        eval(p, z).norm() / s
+        value.norm() / scale
     }
 }
 
@@ -102,6 +120,7 @@ fn polish(p: &[Complex64], z: &mut Complex64) {
 }
 
 fn verify(p: &[Complex64], roots: &[Complex64]) -> Result<(), NumericalError> {
+    let abs_p: Vec<f64> = p.iter().map(|c| c.norm()).collect();
     for z in roots {
         if !(z.re.is_finite() && z.im.is_finite()) {
             return Err(NumericalError::NonFinite {
@@ -109,7 +128,7 @@ fn verify(p: &[Complex64], roots: &[Complex64]) -> Result<(), NumericalError> {
                 detail: format!("root {z}"),
             });
         }
-        let r = residual(p, *z);
+        let r = residual_of(eval(p, *z), eval_scale_with(&abs_p, *z));
         if !(r <= ROOT_RESIDUAL_TOL) {
             return Err(NumericalError::CheckFailed {
                 what: "polynomial roots",
@@ -228,9 +247,10 @@ pub fn roots_continued(p: &[Complex64], guess: &mut Vec<Complex64>) -> Result<()
 
 /// No two roots coincide (relative separation above 1e-10).
 fn distinct(z: &[Complex64]) -> bool {
+    let abs_z: Vec<f64> = z.iter().map(|x| x.norm()).collect();
     for i in 0..z.len() {
         for j in (i + 1)..z.len() {
-            if (z[i] - z[j]).norm() <= 1e-10 * z[i].norm().max(z[j].norm()) {
+            if (z[i] - z[j]).norm() <= 1e-10 * abs_z[i].max(abs_z[j]) {
                 return false;
             }
         }
