@@ -208,7 +208,8 @@ def test_the_gil_is_released_during_a_sweep():
     done = threading.Event()
 
     def work():
-        wr.sweep(cfg, [40.0, 60.0, 80.0, 100.0])
+        # 16 velocities: a few tenths of a second of work on any machine
+        wr.sweep(cfg, [40.0 + 4.0 * k for k in range(16)])
         done.set()
 
     t = threading.Thread(target=work)
@@ -220,7 +221,11 @@ def test_the_gil_is_released_during_a_sweep():
         ticks += 1
         time.sleep(0)
     t.join()
-    assert ticks > 1000, ticks
+    # with the GIL held this loop runs at most a couple of times (before the
+    # sweep takes the GIL and after it ends); released, it runs thousands of
+    # times per second of sweep: 100 separates the two without depending on
+    # how fast the sweep is
+    assert ticks > 100, ticks
 
 
 # -- examples ---------------------------------------------------------------
