@@ -71,6 +71,28 @@ impl fmt::Debug for FastConvolutionPlan {
     }
 }
 
+/// The levels `(L_l, r_l)` of the hierarchy over `capacity` steps from the
+/// base block `base` (`<= capacity`) and the radix `radix >= 2`: `L_{l+1} =
+/// r L_l` while the parent block fits, the top level's radix covering the
+/// rest.
+fn level_shapes(capacity: usize, base: usize, radix: usize) -> Vec<(usize, usize)> {
+    let mut shapes = Vec::new();
+    let mut block = base;
+    while block < capacity {
+        match block.checked_mul(radix) {
+            Some(parent) if parent < capacity => {
+                shapes.push((block, radix));
+                block = parent;
+            }
+            _ => {
+                shapes.push((block, capacity.div_ceil(block)));
+                break;
+            }
+        }
+    }
+    shapes
+}
+
 impl FastConvolutionPlan {
     /// Plan with the default base block [`DEFAULT_BASE_BLOCK`] and radix [`DEFAULT_RADIX`].
     ///
@@ -145,18 +167,9 @@ impl FastConvolutionPlan {
         let mut levels = Vec::new();
         // FFT lengths planned so far (the plans depend on the sequence)
         let mut lengths = Vec::new();
-        let mut block = base;
-        while block < capacity {
-            let (level_radix, top) = match block.checked_mul(radix) {
-                Some(parent) if parent < capacity => (radix, false),
-                _ => (capacity.div_ceil(block), true),
-            };
+        for (block, level_radix) in level_shapes(capacity, base, radix) {
             lengths.push(2 * block);
             levels.push(Self::build_level(g, block, level_radix, support, &lengths)?);
-            if top {
-                break;
-            }
-            block *= radix; // < capacity, checked above
         }
         let max_block = levels.iter().map(|l| l.block).max().unwrap_or(0);
         let scratch_len = levels
@@ -175,6 +188,22 @@ impl FastConvolutionPlan {
             max_block,
             scratch_len,
         })
+    }
+
+    /// Plans (into the process-wide cache) the FFTs that a plan of
+    /// [`new`](Self::new) over `capacity` steps uses, so that a later
+    /// [`new`](Self::new) finds them built: the same plans, e.g. built on
+    /// another thread while the kernel is still being computed.
+    pub fn prepare_fft_plans(capacity: usize) {
+        let base = DEFAULT_BASE_BLOCK.min(capacity);
+        let lengths: Vec<usize> = level_shapes(capacity, base, DEFAULT_RADIX)
+            .into_iter()
+            .map(|(block, _)| 2 * block)
+            .collect();
+        if !lengths.is_empty() {
+            real_fft_forward_after(&lengths);
+            real_fft_inverse_after(&lengths);
+        }
     }
 
     /// Builds level data: FFT plans of length `2L` and `G_{l,d}`, `d = 1..radix`, those not

@@ -43,6 +43,7 @@ use crate::track::{ShortTimeStart, Track};
 use crate::wheelset::WheelsetModes;
 
 pub use periodic::{PeriodicDiagnostics, PeriodicGreen};
+use rayon::prelude::*;
 use spectrum::{exact_band, strided, ALIAS_NODES, ALIAS_STRIDE, BAND_BLOCK, MAIN_STRIDE};
 pub use spectrum::{BAND_NODE_REACH, BAND_TOLERANCE};
 
@@ -271,6 +272,10 @@ pub struct TrackGreen {
     diagnostics: GreenDiagnostics,
 }
 
+/// Bins of the kernel's spectrum per parallel task (a few tens of
+/// microseconds of work each).
+const SPECTRUM_CHUNK: usize = 4096;
+
 /// The interpolant of `alpha_r` above the exact band must reproduce exact
 /// values between its nodes to this (relative); measured ~1e-9 on the
 /// default track with 32 points per octave.
@@ -292,10 +297,45 @@ impl TrackGreen {
         opts: &GreenOptions,
     ) -> Result<Self, Error> {
         let start = track.short_time_start();
-        let alpha_a = |w: f64| start.receptance(w);
+        let fft_len = ((opts.initial_window_s / dt).ceil() as usize)
+            .next_power_of_two()
+            .max(4096);
+        // The analytic part's weights and the first window's inverse FFT
+        // plan (the process-wide cache) depend on no receptance value: on a
+        // thread of their own while this one evaluates the receptance (the
+        // same weights and plan as in sequence).
+        std::thread::scope(|s| {
+            let early_start = start.clone();
+            let early = s.spawn(move || {
+                real_fft_inverse_after(&[fft_len]);
+                early_start.weights(dt, n)
+            });
+            let mut early = Some(early);
+            Self::compute(track, v, dt, n, opts, &start, fft_len, || {
+                early
+                    .take()
+                    .map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p)))
+            })
+        })
+    }
 
-        // analytic part, time domain
-        let mut weights = start.weights(dt, n);
+    /// The body of [`Self::new`]: `analytic()` gives the analytic part's
+    /// weights (called once, when they are first needed), `fft_len` is the
+    /// first window's FFT length.
+    #[allow(clippy::too_many_arguments)]
+    fn compute(
+        track: &dyn Track,
+        v: f64,
+        dt: f64,
+        n: usize,
+        opts: &GreenOptions,
+        start: &Arc<dyn ShortTimeStart>,
+        mut fft_len: usize,
+        mut analytic: impl FnMut() -> Option<Vec<f64>>,
+    ) -> Result<Self, Error> {
+        let alpha_a = |w: f64| start.receptance(w);
+        // analytic part, time domain (filled in before its first use)
+        let mut weights: Vec<f64> = Vec::new();
 
         let mut rx = track.moving_receptance(v)?;
         let nyquist = std::f64::consts::PI / dt;
@@ -343,9 +383,6 @@ impl TrackGreen {
             .into());
         }
 
-        let mut fft_len = ((opts.initial_window_s / dt).ceil() as usize)
-            .next_power_of_two()
-            .max(4096);
         // alpha_B on the uniform grid k dw, k dw <= w_u (exact or from the
         // checked interpolant of the band), and the exact values so far,
         // kept across doublings
@@ -394,15 +431,18 @@ impl TrackGreen {
                 (exact, known) = (vals, k);
                 evals += n;
             } else {
-                // the upper part on a thread of its own, the lower one here
+                // the upper part on a thread of its own, the lower one here,
+                // and the inverse FFT of this length planned (the
+                // process-wide cache) on a third
                 let (lower, upper) = std::thread::scope(|s| {
+                    let planner = s.spawn(|| {
+                        real_fft_inverse_after(&planned);
+                    });
                     let upper = s.spawn(|| half_band(split, k_u, fresh.clone()));
                     let lower = half_band(0, split - 1, fresh.clone());
-                    // the lower part is the shorter: plan the inverse FFT
-                    // (the process-wide cache) while the upper one finishes
-                    if lower.is_ok() {
-                        real_fft_inverse_after(&planned);
-                    }
+                    planner
+                        .join()
+                        .unwrap_or_else(|p| std::panic::resume_unwind(p));
                     let upper = upper
                         .join()
                         .unwrap_or_else(|p| std::panic::resume_unwind(p));
@@ -467,26 +507,34 @@ impl TrackGreen {
             let spectrum = |with_hat: bool| -> Vec<Complex64> {
                 let k_s = (k_u + 1).min(half + 1);
                 let alias_stride = (half / ALIAS_NODES).max(ALIAS_STRIDE);
-                let alias = strided(0, half, alias_stride, &|k| alias_sum(k, with_hat))
-                    .unwrap_or_else(|| (0..=half).map(|k| alias_sum(k, with_hat)).collect());
+                let alias_part = || {
+                    strided(0, half, alias_stride, &|k| alias_sum(k, with_hat))
+                        .unwrap_or_else(|| (0..=half).map(|k| alias_sum(k, with_hat)).collect())
+                };
                 // the main term octave by octave, the stride doubling with the
                 // frequency (its relative variation per bin halves)
-                let mut main = Vec::with_capacity((half + 1).saturating_sub(k_s));
-                let (mut k0, mut stride) = (k_s, MAIN_STRIDE);
-                while k0 <= half {
-                    let mut k1 = (2 * k0 - 1).min(half);
-                    if half - k1 < k0 {
-                        k1 = half; // a short last octave joins this one
+                let main_part = || {
+                    let mut main = Vec::with_capacity((half + 1).saturating_sub(k_s));
+                    let (mut k0, mut stride) = (k_s, MAIN_STRIDE);
+                    while k0 <= half {
+                        let mut k1 = (2 * k0 - 1).min(half);
+                        if half - k1 < k0 {
+                            k1 = half; // a short last octave joins this one
+                        }
+                        match strided(k0, k1, stride, &|k| main_term(k, with_hat)) {
+                            Some(v) => main.extend(v),
+                            None => main.extend((k0..=k1).map(|k| main_term(k, with_hat))),
+                        }
+                        k0 = k1 + 1;
+                        stride *= 2;
                     }
-                    match strided(k0, k1, stride, &|k| main_term(k, with_hat)) {
-                        Some(v) => main.extend(v),
-                        None => main.extend((k0..=k1).map(|k| main_term(k, with_hat))),
-                    }
-                    k0 = k1 + 1;
-                    stride *= 2;
-                }
+                    main
+                };
+                // the two terms and the bins of the spectrum in parallel
+                // (independent values: the same on any number of threads)
+                let (alias, main) = rayon::join(alias_part, main_part);
                 let mut spec = vec![Complex64::new(0.0, 0.0); half + 1];
-                for (k, sk) in spec.iter_mut().enumerate() {
+                let bin = |k: usize, sk: &mut Complex64| {
                     let w0 = k as f64 * dw;
                     let sin2 = if with_hat {
                         let sn = (0.5 * w0 * dt).sin();
@@ -500,7 +548,14 @@ impl TrackGreen {
                     } else {
                         (main[k - k_s] + alias[k]) * sin2
                     };
-                }
+                };
+                spec.par_chunks_mut(SPECTRUM_CHUNK)
+                    .enumerate()
+                    .for_each(|(c, chunk)| {
+                        for (i, sk) in chunk.iter_mut().enumerate() {
+                            bin(c * SPECTRUM_CHUNK + i, sk);
+                        }
+                    });
                 spec[0].im = 0.0;
                 spec[half].im = 0.0;
                 spec
@@ -519,6 +574,9 @@ impl TrackGreen {
                 Ok(out)
             };
             let out_s = inverse(spectrum(true))?;
+            if let Some(w) = analytic() {
+                weights = w;
+            }
             let wmax = weights
                 .iter()
                 .zip(&out_s)

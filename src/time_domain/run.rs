@@ -140,7 +140,14 @@ impl<'s> Solver<'s> {
                 // the rayon pool: the track kernel stays on this thread)
                 let first = capacities[0];
                 let (tg, wheel) = std::thread::scope(|s| {
-                    let wheel = s.spawn(|| wheel_weights(system.modes(), run.dt, first));
+                    // and the FFTs of the first stage's fast plan
+                    let wheel = s.spawn(|| {
+                        let wheel = wheel_weights(system.modes(), run.dt, first);
+                        if run.engine == Engine::Fast {
+                            FastConvolutionPlan::prepare_fft_plans(first);
+                        }
+                        wheel
+                    });
                     let tg = crate::green::TrackGreen::new(
                         system.track(),
                         run.velocity,
