@@ -1,11 +1,13 @@
-//! `FastConvolution::push`/`history`/`reset` (and the direct engine's) never allocate: checked
-//! with a counting global allocator (per thread, so other test threads do not interfere).
+//! `FastConvolution::push`/`history`/`reset` (and the direct engine's, and the multi-kernel
+//! engine's) never allocate: checked with a counting global allocator (per thread, so other
+//! test threads do not interfere).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use wheelrail::convolution::{
     CausalConvolution, DirectConvolution, FastConvolution, FastConvolutionPlan,
+    MultiCausalConvolution, MultiConvolution, MultiConvolutionPlan,
 };
 
 struct Counting;
@@ -102,6 +104,43 @@ fn no_allocation_in_push_history_reset() {
     let v = std::hint::black_box(vec![1u8; 100]);
     drop(v);
     assert!(allocations() > before);
+}
+
+/// The multi-kernel engine's `push`, `histories` and `reset`, long and short kernels.
+#[test]
+fn no_allocation_in_the_multi_engine() {
+    for &(n, short) in &[(70_000usize, 256usize), (5000, 64), (1, 8)] {
+        let kernels: Vec<Vec<f64>> = [n, 3000, 300, 100, 0]
+            .iter()
+            .map(|&s| {
+                (0..n)
+                    .map(|m| {
+                        if m < s {
+                            (-(m as f64) / 500.0).exp()
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let ks: Vec<&[f64]> = kernels.iter().map(Vec::as_slice).collect();
+        let plan = MultiConvolutionPlan::with_short_direct(&ks, n, short).expect("plan");
+        let mut e = MultiConvolution::new(&plan);
+        let before = allocations();
+        let mut sums = [0.0; 2];
+        for s in &mut sums {
+            for i in 0..n {
+                *s += e.histories().iter().sum::<f64>();
+                let _ = e.push((0.1 * i as f64).sin());
+            }
+            let _ = e.push(1.0); // past capacity
+            e.reset();
+        }
+        assert_eq!(allocations() - before, 0, "allocations (N = {n})");
+        assert_eq!(sums[0].to_bits(), sums[1].to_bits());
+        assert!(sums[0].is_finite());
+    }
 }
 
 /// The solver's march (Newton per step, the fast engine, output slices

@@ -23,17 +23,17 @@ pub(super) struct Level {
     pub(super) radix: usize,
     /// Real parts of `G_{l,d}` for `d = 1..r_l`, each `L_l + 1` values, stored consecutively
     /// (`d - 1` major): `G_{l,d} = rFFT(g[(d-1)L .. (d+1)L)) / (2L)`.
-    spectra_re: Vec<f64>,
+    pub(super) spectra_re: Vec<f64>,
     /// Imaginary parts of `G_{l,d}`, same layout as `spectra_re`.
-    spectra_im: Vec<f64>,
+    pub(super) spectra_im: Vec<f64>,
     /// The `d` whose kernel segment is not identically zero: `1..=live` (the kernel vanishes
     /// from its support on, so `G_{l,d} = 0` for `(d - 1) L >= support`; only these are stored
     /// and accumulated).
     pub(super) live: usize,
     /// Forward real FFT of length `2 L_l`.
-    forward: Arc<dyn RealToComplex<f64>>,
+    pub(super) forward: Arc<dyn RealToComplex<f64>>,
     /// Inverse real FFT of length `2 L_l`.
-    inverse: Arc<dyn ComplexToReal<f64>>,
+    pub(super) inverse: Arc<dyn ComplexToReal<f64>>,
 }
 
 /// Kernel spectra and FFT plans for [`FastConvolution`], built once per (kernel, capacity) and
@@ -41,23 +41,23 @@ pub(super) struct Level {
 ///
 /// Memory: about `sum_l (r_l - 1)(L_l + 1)` complex numbers, i.e. `O(N)`.
 pub struct FastConvolutionPlan {
-    capacity: usize,
+    pub(super) capacity: usize,
     /// Requested base-block size `B`.
     base_block: usize,
     /// Requested radix `r`.
     radix: usize,
     /// Effective base block `min(B, N)`.
-    base: usize,
+    pub(super) base: usize,
     /// `[g[base-1], g[base-2], ..., g[1]]` (length `base - 1`) for the in-block direct sums.
-    head_rev: Vec<f64>,
+    pub(super) head_rev: Vec<f64>,
     /// Short-support plan ([`Self::with_short_direct`]): no levels, `base` is the support and
     /// every `h[n]` is the direct sum over it.
-    short: bool,
+    pub(super) short: bool,
     pub(super) levels: Vec<Level>,
     /// Largest sub-block size (0 if there are no levels).
-    max_block: usize,
+    pub(super) max_block: usize,
     /// Scratch length sufficient for every FFT of every level.
-    scratch_len: usize,
+    pub(super) scratch_len: usize,
 }
 
 impl fmt::Debug for FastConvolutionPlan {

@@ -19,6 +19,11 @@
 //!   equations*, SIAM J. Sci. Stat. Comput. 6 (1985) 532–541, generalised to radix `r`, costing
 //!   `O(N log N log_r N)` operations and `O(N)` memory, and computing the same sum up to
 //!   floating-point rounding (no approximation of the kernel);
+//! * [`MultiConvolution`] (with [`MultiConvolutionPlan`]): the fast engine for `K` kernels and
+//!   one input, one forward FFT per completed sub-block for all kernels and the in-block sums
+//!   as one matrix-vector product; every kernel's history bit-identical to its own
+//!   [`FastConvolution`]. It and [`SeparateConvolutions`] (`K` single-kernel engines)
+//!   implement [`MultiCausalConvolution`];
 //! * [`causal_convolution_full`]: the ordinary, non-online `y[n] = sum_{j<=n} g[n-j] q[j]` by a
 //!   single real FFT (with a direct fallback for small sizes).
 //!
@@ -175,6 +180,22 @@ pub enum ConvolutionError {
         /// The engine's capacity `N`.
         capacity: usize,
     },
+    /// [`MultiConvolutionPlan::from_plans`] was given no plan.
+    #[error("a multi-kernel convolution plan needs at least one kernel")]
+    NoKernels,
+    /// A plan given to [`MultiConvolutionPlan::from_plans`] differs from the first one in
+    /// capacity (any plan), or in base block or radix (plans with FFT levels).
+    #[error("kernel plan {index}: {parameter} {got} differs from the first plan's {expected}")]
+    MismatchedPlans {
+        /// Index of the offending plan.
+        index: usize,
+        /// The parameter that differs: "capacity", "base block" or "radix".
+        parameter: &'static str,
+        /// The first plan's value.
+        expected: usize,
+        /// The offending plan's value.
+        got: usize,
+    },
     /// The FFT library reported an error. This indicates an internal bug (buffer sizes are
     /// fixed by the plan); if it is returned by `push`, the engine must be [`reset`].
     ///
@@ -285,10 +306,14 @@ pub trait CausalConvolution {
 mod direct;
 mod fast;
 mod full;
+mod multi;
 
 pub use direct::DirectConvolution;
 pub use fast::{FastConvolution, FastConvolutionPlan};
 pub use full::causal_convolution_full;
+pub use multi::{
+    MultiCausalConvolution, MultiConvolution, MultiConvolutionPlan, SeparateConvolutions,
+};
 
 #[cfg(test)]
 mod tests {

@@ -14,18 +14,20 @@ use super::march::ContactResponse;
 use super::run::{TimeHistory, CONSISTENCY_POINTS};
 use super::ParametricState;
 use crate::analysis::SteadyState;
-use crate::convolution::{CausalConvolution, ConvolutionError, FastConvolutionPlan};
+use crate::convolution::{
+    ConvolutionError, FastConvolutionPlan, MultiCausalConvolution, MultiConvolutionPlan,
+};
 use crate::error::{Error, NumericalError};
 use crate::frequency::sidebands::{balance_force, Sidebands};
 use crate::green::PeriodicGreen;
 
-/// The periodic-track response: `base` convolves the combined real kernel
-/// `w_w + w^0`, `harmonics[p - 1]` the real and imaginary parts of `w^p`.
+/// The periodic-track response: one engine convolves the force increments
+/// with the `1 + 2M` real kernels `[w_w + w^0, Re w^1, Im w^1, ..., Re w^M,
+/// Im w^M]` (in this order).
 #[derive(Debug)]
-pub struct PeriodicResponse<E: CausalConvolution> {
-    base: E,
+pub struct PeriodicResponse<E: MultiCausalConvolution> {
+    engine: E,
     base_g0: f64,
-    harmonics: Vec<(E, E)>,
     /// `w^p_0`, `p = 1..M`.
     g0: Vec<Complex64>,
     /// `Omega_L dt`, rad.
@@ -44,21 +46,22 @@ pub struct PeriodicResponse<E: CausalConvolution> {
 /// step, in modulus and phase) stays below 1e-13 in between.
 pub const ROTATION_RENORMALISE: usize = 1024;
 
-impl<E: CausalConvolution> PeriodicResponse<E> {
-    /// The response from the engines (built on the kernels named above),
+impl<E: MultiCausalConvolution> PeriodicResponse<E> {
+    /// The response from the engine (on the `1 + 2M` kernels named above),
     /// the first weights `base_g0` (m/N) and `g0[p - 1] = w^p_0` (m/N), and
     /// the support-passing phase per step `Omega_L dt` (rad).
-    pub fn new(
-        base: E,
-        base_g0: f64,
-        harmonics: Vec<(E, E)>,
-        g0: Vec<Complex64>,
-        phase_step: f64,
-    ) -> Self {
+    ///
+    /// # Panics
+    /// If the engine's kernel count is not `1 + 2 g0.len()`.
+    pub fn new(engine: E, base_g0: f64, g0: Vec<Complex64>, phase_step: f64) -> Self {
+        assert_eq!(
+            engine.kernels(),
+            1 + 2 * g0.len(),
+            "periodic response: kernels of the engine against harmonics"
+        );
         PeriodicResponse {
-            base,
+            engine,
             base_g0,
-            harmonics,
             g0,
             phase_step,
             step_rotation: Complex64::from_polar(1.0, phase_step),
@@ -70,7 +73,7 @@ impl<E: CausalConvolution> PeriodicResponse<E> {
     /// else by sine and cosine.
     #[inline]
     fn rotation(&self, n: usize) -> Complex64 {
-        if n == self.base.len() {
+        if n == self.engine.len() {
             self.rotation_now
         } else {
             Complex64::from_polar(1.0, self.phase_step * n as f64)
@@ -78,7 +81,7 @@ impl<E: CausalConvolution> PeriodicResponse<E> {
     }
 }
 
-impl<E: CausalConvolution> ContactResponse for PeriodicResponse<E> {
+impl<E: MultiCausalConvolution> ContactResponse for PeriodicResponse<E> {
     fn compliance(&self, n: usize) -> f64 {
         let z = self.rotation(n);
         let mut e = z;
@@ -91,11 +94,12 @@ impl<E: CausalConvolution> ContactResponse for PeriodicResponse<E> {
     }
 
     fn history(&self) -> f64 {
-        let z = self.rotation(self.base.len());
+        let z = self.rotation(self.engine.len());
         let mut e = z;
-        let mut s = self.base.history();
-        for (re, im) in &self.harmonics {
-            let h = Complex64::new(re.history(), im.history());
+        let h = self.engine.histories();
+        let mut s = h[0];
+        for p in h[1..].chunks_exact(2) {
+            let h = Complex64::new(p[0], p[1]);
             s += 2.0 * (e * h).re;
             e *= z;
         }
@@ -103,12 +107,8 @@ impl<E: CausalConvolution> ContactResponse for PeriodicResponse<E> {
     }
 
     fn push(&mut self, dq: f64) -> Result<(), ConvolutionError> {
-        self.base.push(dq)?;
-        for (re, im) in &mut self.harmonics {
-            re.push(dq)?;
-            im.push(dq)?;
-        }
-        let n = self.base.len();
+        self.engine.push(dq)?;
+        let n = self.engine.len();
         self.rotation_now = if n.is_multiple_of(ROTATION_RENORMALISE) {
             Complex64::from_polar(1.0, self.phase_step * n as f64)
         } else {
@@ -118,15 +118,11 @@ impl<E: CausalConvolution> ContactResponse for PeriodicResponse<E> {
     }
 
     fn len(&self) -> usize {
-        self.base.len()
+        self.engine.len()
     }
 
     fn reset(&mut self) {
-        self.base.reset();
-        for (re, im) in &mut self.harmonics {
-            re.reset();
-            im.reset();
-        }
+        self.engine.reset();
         self.rotation_now = Complex64::new(1.0, 0.0);
     }
 }
@@ -215,13 +211,12 @@ pub fn balance_extrema(d: &[Complex64], q0: f64) -> (f64, f64) {
     )
 }
 
-/// The periodic-track response of `pg` on the engines: `base` on the
-/// combined kernel (first weight `g00`), `harmonics` on the parts of `w^p`.
-pub(super) fn periodic_response<E: CausalConvolution>(
+/// The periodic-track response of `pg` on `engine` (the combined kernel,
+/// first weight `g00`, then the parts of `w^p`, `p = 1..M`).
+pub(super) fn periodic_response<E: MultiCausalConvolution>(
     pg: &PeriodicGreen,
-    base: E,
+    engine: E,
     g00: f64,
-    harmonics: Vec<(E, E)>,
     dt: f64,
 ) -> PeriodicResponse<E> {
     // a harmonic below the tail tolerance over its whole length has no
@@ -229,7 +224,7 @@ pub(super) fn periodic_response<E: CausalConvolution>(
     let g0 = (1..=pg.harmonics() as i64)
         .map(|p| pg.weights(p).first().copied().unwrap_or_default())
         .collect();
-    PeriodicResponse::new(base, g00, harmonics, g0, pg.support_passing_rad_s() * dt)
+    PeriodicResponse::new(engine, g00, g0, pg.support_passing_rad_s() * dt)
 }
 
 /// The consistency check of the run (`rail_consistency` there) on the periodic track: `z_r` from the march
@@ -288,10 +283,22 @@ pub(super) fn harmonic_plan(kernel: &[f64], capacity: usize) -> Result<FastConvo
     })
 }
 
+/// The multi-kernel plan of the combined kernel's plan and the harmonics'
+/// (`[combined, Re w^1, Im w^1, ...]`).
+pub(super) fn multi_plan(plans: Vec<FastConvolutionPlan>) -> Result<MultiConvolutionPlan, Error> {
+    MultiConvolutionPlan::from_plans(plans).map_err(|e| {
+        NumericalError::CheckFailed {
+            what: "multi-kernel convolution plan (periodic track)",
+            detail: e.to_string(),
+        }
+        .into()
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::convolution::DirectConvolution;
+    use crate::convolution::{CausalConvolution, DirectConvolution, SeparateConvolutions};
 
     /// The recurrence's rotation against sine and cosine, relative (a few
     /// ulp per step over [`ROTATION_RENORMALISE`] steps).
@@ -318,12 +325,12 @@ mod tests {
         let g0 = vec![Complex64::new(parts.0[0], parts.1[0])];
         let build = || {
             PeriodicResponse::new(
-                DirectConvolution::new(&kernel, steps).unwrap(),
-                kernel[0],
-                vec![(
+                SeparateConvolutions::new(vec![
+                    DirectConvolution::new(&kernel, steps).unwrap(),
                     DirectConvolution::new(&parts.0, steps).unwrap(),
                     DirectConvolution::new(&parts.1, steps).unwrap(),
-                )],
+                ]),
+                kernel[0],
                 g0.clone(),
                 phase_step,
             )
@@ -335,8 +342,8 @@ mod tests {
                 let z = Complex64::from_polar(1.0, phase_step * n as f64);
                 let c = kernel[0] + 2.0 * (z * g0[0]).re;
                 let h = {
-                    let (re, im) = &r.harmonics[0];
-                    r.base.history() + 2.0 * (z * Complex64::new(re.history(), im.history())).re
+                    let e = r.engine.engines();
+                    e[0].history() + 2.0 * (z * Complex64::new(e[1].history(), e[2].history())).re
                 };
                 worst = worst.max((r.compliance(n) - c).abs() / c.abs());
                 worst = worst.max((r.history() - h).abs() / c.abs() / 1e3);

@@ -8,7 +8,9 @@ use std::time::Instant;
 use num_complex::Complex64;
 
 use super::march::{march, march_steps, ContactResponse, KernelResponse, MarchContact, MarchStats};
-use super::periodic::{balance_extrema, harmonic_plan, periodic_consistency, periodic_response};
+use super::periodic::{
+    balance_extrema, harmonic_plan, multi_plan, periodic_consistency, periodic_response,
+};
 pub use super::periodic::{ParametricRun, SmoothRail};
 pub use super::results::{RunResult, RunSummary, TimeHistory, TransientResult};
 use super::settings::ResolvedRun;
@@ -16,7 +18,10 @@ use super::{Engine, ParametricState, RunSettings};
 use crate::analysis::{
     steady_state_fitted, steady_state_periodic, transient_stats, Record, SteadyMonitor,
 };
-use crate::convolution::{DirectConvolution, FastConvolution, FastConvolutionPlan};
+use crate::convolution::{
+    DirectConvolution, FastConvolution, FastConvolutionPlan, MultiConvolution,
+    MultiConvolutionPlan, SeparateConvolutions,
+};
 use crate::error::{Error, NumericalError};
 use crate::excitation::{Excitation, HarmonicCorrugation};
 use crate::frequency::sidebands::{balance_compliance, compliance_coefficients, sideband_response};
@@ -51,11 +56,14 @@ pub struct Solver<'s> {
 struct Stage {
     capacity: usize,
     combined: Vec<f64>,
+    /// The fast plan of the combined kernel (continuous track).
     plan: Option<FastConvolutionPlan>,
-    /// Periodic track: the real and imaginary parts of `w^p`, `p = 1..M`,
-    /// and their plans (fast engine).
+    /// Periodic track: the real and imaginary parts of `w^p`, `p = 1..M`
+    /// (direct engine).
     harmonics: Vec<(Vec<f64>, Vec<f64>)>,
-    harmonic_plans: Vec<(FastConvolutionPlan, FastConvolutionPlan)>,
+    /// Periodic track, fast engine: the plan of the combined kernel and
+    /// the parts of `w^p`, `p = 1..M` (one multi-kernel engine).
+    multi: Option<MultiConvolutionPlan>,
     build_time: f64,
 }
 
@@ -218,12 +226,12 @@ impl<'s> Solver<'s> {
                 .zip(self.rail.iter())
                 .map(|(a, b)| a + b)
                 .collect();
-            let plan = match self.run.engine {
+            let mut plan = match self.run.engine {
                 Engine::Fast => Some(fast_plan(&combined, capacity)?),
                 Engine::Direct => None,
             };
             let mut harmonics = Vec::new();
-            let mut harmonic_plans = Vec::new();
+            let mut multi = None;
             if let Some(pg) = &self.periodic {
                 // the kernel parts over the capacity (zero beyond the
                 // support, which is all that is stored)
@@ -243,13 +251,19 @@ impl<'s> Solver<'s> {
                     // the plans in parallel (each is deterministic); a plan
                     // keeps what it needs, the parts are dropped
                     use rayon::prelude::*;
-                    harmonic_plans = (1..=m)
+                    let harmonic_plans = (1..=m)
                         .into_par_iter()
                         .map(|p| {
                             let (re, im) = parts(p);
-                            Ok((harmonic_plan(&re, capacity)?, harmonic_plan(&im, capacity)?))
+                            Ok([harmonic_plan(&re, capacity)?, harmonic_plan(&im, capacity)?])
                         })
                         .collect::<Result<Vec<_>, Error>>()?;
+                    let plans = plan
+                        .take()
+                        .into_iter()
+                        .chain(harmonic_plans.into_iter().flatten())
+                        .collect();
+                    multi = Some(multi_plan(plans)?);
                 } else {
                     harmonics = (1..=m).map(parts).collect();
                 }
@@ -259,7 +273,7 @@ impl<'s> Solver<'s> {
                 combined,
                 plan,
                 harmonics,
-                harmonic_plans,
+                multi,
                 build_time: start.elapsed().as_secs_f64(),
             }));
         }
@@ -319,8 +333,8 @@ impl<'s> Solver<'s> {
             let g = &stage.combined;
             let drive = &drive[..cap];
             let (q_s, d_s) = (&mut q[..cap], &mut delta[..cap]);
-            let (stats, done, steady) = match (&self.periodic, &stage.plan, r.engine) {
-                (None, Some(plan), Engine::Fast) => march_until_steady(
+            let (stats, done, steady) = match (&self.periodic, &stage.plan, &stage.multi) {
+                (None, Some(plan), _) => march_until_steady(
                     KernelResponse::new(FastConvolution::new(plan), g[0]),
                     mc,
                     drive,
@@ -338,30 +352,23 @@ impl<'s> Solver<'s> {
                     d_s,
                     &mut monitor,
                 )?,
-                (Some(pg), Some(plan), Engine::Fast) => {
-                    let hs = stage
-                        .harmonic_plans
-                        .iter()
-                        .map(|(a, b)| (FastConvolution::new(a), FastConvolution::new(b)))
-                        .collect();
+                (Some(pg), _, Some(multi)) => march_until_steady(
+                    periodic_response(pg, MultiConvolution::new(multi), g[0], r.dt),
+                    mc,
+                    drive,
+                    r.dt,
+                    q_s,
+                    d_s,
+                    &mut monitor,
+                )?,
+                (Some(pg), _, None) => {
+                    let mut engines = vec![direct(g, cap)?];
+                    for (a, b) in &stage.harmonics {
+                        engines.push(direct(a, cap)?);
+                        engines.push(direct(b, cap)?);
+                    }
                     march_until_steady(
-                        periodic_response(pg, FastConvolution::new(plan), g[0], hs, r.dt),
-                        mc,
-                        drive,
-                        r.dt,
-                        q_s,
-                        d_s,
-                        &mut monitor,
-                    )?
-                }
-                (Some(pg), _, _) => {
-                    let hs = stage
-                        .harmonics
-                        .iter()
-                        .map(|(a, b)| Ok((direct(a, cap)?, direct(b, cap)?)))
-                        .collect::<Result<Vec<_>, Error>>()?;
-                    march_until_steady(
-                        periodic_response(pg, direct(g, cap)?, g[0], hs, r.dt),
+                        periodic_response(pg, SeparateConvolutions::new(engines), g[0], r.dt),
                         mc,
                         drive,
                         r.dt,
