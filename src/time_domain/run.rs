@@ -226,46 +226,43 @@ impl<'s> Solver<'s> {
                 .zip(self.rail.iter())
                 .map(|(a, b)| a + b)
                 .collect();
-            let mut plan = match self.run.engine {
-                Engine::Fast => Some(fast_plan(&combined, capacity)?),
-                Engine::Direct => None,
-            };
+            let fast = self.run.engine == Engine::Fast;
+            let mut plan = None;
             let mut harmonics = Vec::new();
             let mut multi = None;
-            if let Some(pg) = &self.periodic {
-                // the kernel parts over the capacity (zero beyond the
-                // support, which is all that is stored)
-                let parts = |p: i64| {
-                    let w = pg.weights(p);
-                    let len = w.len().min(capacity);
-                    let mut re = vec![0.0; capacity];
-                    let mut im = vec![0.0; capacity];
-                    for ((r, i), z) in re.iter_mut().zip(im.iter_mut()).zip(&w[..len]) {
-                        *r = z.re;
-                        *i = z.im;
+            match &self.periodic {
+                None if fast => plan = Some(fast_plan(&combined, capacity)?),
+                None => {}
+                Some(pg) => {
+                    // the kernel parts over the capacity (zero beyond the
+                    // support, which is all that is stored)
+                    let part = |p: i64, imag: bool| {
+                        let w = pg.weights(p);
+                        let len = w.len().min(capacity);
+                        let mut x = vec![0.0; capacity];
+                        for (x, z) in x.iter_mut().zip(&w[..len]) {
+                            *x = if imag { z.im } else { z.re };
+                        }
+                        x
+                    };
+                    let m = pg.harmonics() as i64;
+                    if fast {
+                        // the plans of the combined kernel (kernel 0) and
+                        // of Re w^p, Im w^p (kernels 2p - 1, 2p) in
+                        // parallel (each is deterministic); a plan keeps
+                        // what it needs, the parts are dropped
+                        use rayon::prelude::*;
+                        let plans = (0..=2 * m)
+                            .into_par_iter()
+                            .map(|k| match k {
+                                0 => fast_plan(&combined, capacity),
+                                k => harmonic_plan(&part((k + 1) / 2, k % 2 == 0), capacity),
+                            })
+                            .collect::<Result<Vec<_>, Error>>()?;
+                        multi = Some(multi_plan(plans)?);
+                    } else {
+                        harmonics = (1..=m).map(|p| (part(p, false), part(p, true))).collect();
                     }
-                    (re, im)
-                };
-                let m = pg.harmonics() as i64;
-                if self.run.engine == Engine::Fast {
-                    // the plans in parallel (each is deterministic); a plan
-                    // keeps what it needs, the parts are dropped
-                    use rayon::prelude::*;
-                    let harmonic_plans = (1..=m)
-                        .into_par_iter()
-                        .map(|p| {
-                            let (re, im) = parts(p);
-                            Ok([harmonic_plan(&re, capacity)?, harmonic_plan(&im, capacity)?])
-                        })
-                        .collect::<Result<Vec<_>, Error>>()?;
-                    let plans = plan
-                        .take()
-                        .into_iter()
-                        .chain(harmonic_plans.into_iter().flatten())
-                        .collect();
-                    multi = Some(multi_plan(plans)?);
-                } else {
-                    harmonics = (1..=m).map(parts).collect();
                 }
             }
             stages.push(Arc::new(Stage {
