@@ -491,27 +491,39 @@ impl<'a> MultiConvolution<'a> {
         if nl > 0 {
             let t = n % plan.base;
             let q = &self.q[n - t..n];
-            let (partial, tail) = (&mut self.partial, &mut self.tail);
-            partial.fill(0.0);
-            tail.fill(0.0);
+            let head = &plan.head;
+            let (p01, p23) = self.partial.split_at_mut(2 * nl);
+            let (p0, p1) = p01.split_at_mut(nl);
+            let (p2, p3) = p23.split_at_mut(nl);
+            let (p0, p1, p2, p3) = (&mut p0[..nl], &mut p1[..nl], &mut p2[..nl], &mut p3[..nl]);
+            let tail = &mut self.tail[..nl];
+            for s in [&mut *p0, &mut *p1, &mut *p2, &mut *p3, &mut *tail] {
+                s.fill(0.0);
+            }
+            // q[n - t + i] pairs with the lag t - i, whose row starts at
+            // (t - i - 1) K_long; four consecutive i at a time, one per
+            // partial sum (dot's order)
             let full = t - t % 4;
-            for (i, &qi) in q.iter().enumerate() {
-                // q[n - t + i] pairs with the lag t - i
-                let m = t - i;
-                let row = &plan.head[(m - 1) * nl..m * nl];
-                let s = if i < full {
-                    &mut partial[(i % 4) * nl..(i % 4 + 1) * nl]
-                } else {
-                    &mut tail[..]
-                };
-                for (s, g) in s.iter_mut().zip(row) {
+            for (c, qc) in q[..full].chunks_exact(4).enumerate() {
+                let i = 4 * c;
+                let row = |u: usize| &head[(t - i - 1 - u) * nl..][..nl];
+                let (r0, r1, r2, r3) = (row(0), row(1), row(2), row(3));
+                for j in 0..nl {
+                    p0[j] += r0[j] * qc[0];
+                    p1[j] += r1[j] * qc[1];
+                    p2[j] += r2[j] * qc[2];
+                    p3[j] += r3[j] * qc[3];
+                }
+            }
+            for (i, &qi) in q.iter().enumerate().skip(full) {
+                let row = &head[(t - i - 1) * nl..][..nl];
+                for (s, g) in tail.iter_mut().zip(row) {
                     *s += g * qi;
                 }
             }
             let cap = plan.capacity;
             for (j, &k) in plan.long.iter().enumerate() {
-                let p = |u: usize| partial[u * nl + j];
-                let near = (p(0) + p(1)) + (p(2) + p(3)) + tail[j];
+                let near = (p0[j] + p1[j]) + (p2[j] + p3[j]) + tail[j];
                 self.histories[k] = self.future[j * cap + n] + near;
             }
         }
