@@ -172,6 +172,9 @@ impl<'s> GrowthModel<'s> {
         let mut level = SIDEBAND_FIRST_LEVEL.min(m);
         loop {
             let h = self.harmonics_level(pt, v, wavelengths, level, self.table.as_ref())?;
+            // the wear law's coefficients once per level: those of P < level
+            // are their middle ones (the same sums, bit for bit)
+            let kernels = self.kernels(wavelengths, &q_p, level);
             // the rows of every P <= level from the same harmonics (the
             // middle ones), and the change each sideband brings; at
             // level = M <= 2 there is no P < M to check (P = M)
@@ -179,7 +182,7 @@ impl<'s> GrowthModel<'s> {
             let rows: Vec<Vec<(f64, Complex64)>> = (from..=level)
                 .map(|p| {
                     let responses = h.responses(self.system, wavelengths, c_at(p), p)?;
-                    Ok(self.rows_from(wavelengths, &responses, &q_p, p))
+                    Ok(self.rows_with_kernels(wavelengths, &responses, &kernels))
                 })
                 .collect::<Result<_, Error>>()?;
             let rates: Vec<Vec<f64>> = rows
@@ -231,10 +234,19 @@ impl<'s> GrowthModel<'s> {
         q_p: &[f64],
         p: usize,
     ) -> Vec<(f64, Complex64)> {
+        let kernels = self.kernels(wavelengths, q_p, p);
+        self.rows_with_kernels(wavelengths, responses, &kernels)
+    }
+
+    /// The Fourier coefficients `K_j(k)`, `j = -p..p` (m/N), along the bay
+    /// of the linearised wear law at the parametric force `q_p` (N) for
+    /// every wavelength (m): the fast map through the law's checked
+    /// interpolant in the force, else every sample exactly. The
+    /// coefficients of `j` do not depend on `p` (the same phasors, nodes,
+    /// check and sums), so those of a smaller `p` are the middle ones.
+    fn kernels(&self, wavelengths: &[f64], q_p: &[f64], p: usize) -> Vec<Vec<Complex64>> {
         let tp = 2.0 * std::f64::consts::PI;
         let phases = KernelPhases::new(q_p.len(), p);
-        // the fast map: the law along the bay through its checked
-        // interpolant in the force; else every sample exactly
         let plan = if self.table.is_some() {
             KernelPlan::new(q_p, &phases)
         } else {
@@ -242,14 +254,34 @@ impl<'s> GrowthModel<'s> {
         };
         wavelengths
             .iter()
-            .zip(responses)
-            .map(|(&l, s)| {
+            .map(|&l| {
                 let k = tp / l;
-                let kernel = match &plan {
+                match &plan {
                     Some(plan) => plan.kernel(&self.law, k, q_p, &phases),
                     None => wear_kernel_with(&self.law, k, q_p, &phases),
-                };
-                (sideband_growth_rate((self.filter)(k), &kernel, s), s.at(0))
+                }
+            })
+            .collect()
+    }
+
+    /// [`sideband_growth_rate`] and `D_0 / r^` of every wavelength (m) from
+    /// its responses and its wear-law coefficients `kernels` (of at least
+    /// as many sidebands as the responses: [`sideband_growth_rate`] takes
+    /// the middle ones).
+    fn rows_with_kernels(
+        &self,
+        wavelengths: &[f64],
+        responses: &[Sidebands],
+        kernels: &[Vec<Complex64>],
+    ) -> Vec<(f64, Complex64)> {
+        let tp = 2.0 * std::f64::consts::PI;
+        wavelengths
+            .iter()
+            .zip(responses)
+            .zip(kernels)
+            .map(|((&l, s), kernel)| {
+                let k = tp / l;
+                (sideband_growth_rate((self.filter)(k), kernel, s), s.at(0))
             })
             .collect()
     }
