@@ -26,7 +26,9 @@
 //! [`TableOptions::rel_tol`] of `max_p |alpha_p|` at the test point (the
 //! quadrature's own error measure). A panel that fails is bisected; its
 //! test points are reused (the midpoint as the halves' common end, the
-//! quarter points as their midpoints); a panel at the depth limit
+//! quarter points as their midpoints); a panel whose error says that the
+//! halves would fail too is quartered at once (its test points the
+//! quarters' ends, the level of the halves skipped); a panel at the depth limit
 //! [`MAX_DEPTH`] is accepted within the quadrature's own tolerance
 //! [`QUADRATURE_TOLERANCE`] (noise of the exact values) or ends the
 //! construction with an error. The harmonics are smooth in `Omega`
@@ -406,17 +408,23 @@ impl HarmonicsTable {
                     }
                     .into());
                 } else {
-                    let m = 0.5 * (p.a + p.b);
-                    next.push(Pending {
-                        a: p.a,
-                        b: m,
-                        depth: p.depth + 1,
-                    });
-                    next.push(Pending {
-                        a: m,
-                        b: p.b,
-                        depth: p.depth + 1,
-                    });
+                    // halves, or quarters when the halves would fail too
+                    // (their ends are this panel's test points either way)
+                    let levels = split_levels(err, d, opts.rel_tol).min(MAX_DEPTH - p.depth);
+                    let mut ends = vec![p.a, p.b];
+                    for _ in 0..levels {
+                        ends = ends
+                            .windows(2)
+                            .flat_map(|w| [w[0], 0.5 * (w[0] + w[1])])
+                            .chain([p.b])
+                            .collect();
+                    }
+                    let depth = p.depth + levels;
+                    next.extend(ends.windows(2).map(|w| Pending {
+                        a: w[0],
+                        b: w[1],
+                        depth,
+                    }));
                 }
             }
             pending = next;
@@ -554,6 +562,42 @@ impl HarmonicsTable {
         self.rel_tol
     }
 }
+
+/// Margin of [`split_levels`]: a level is skipped only if the predicted
+/// error of its panels is this many times the tolerance (the prediction is
+/// a model bound, and the check's three test points see only part of the
+/// error: a panel split further than needed costs twice the nodes).
+/// Measured on ballasted-discrete (`P = 4, 5`) and slab-discrete (`P = 2`)
+/// at 10..100 m/s (table_stats example): exact evaluations 13734 -> 12454,
+/// 12286, 12230 (margin 100, 10, 1; slab 3399 -> 3147, 3131, 3107);
+/// skipping up to three levels saved no more on slab-discrete.
+const QUARTER_MARGIN: f64 = 10.0;
+
+/// The bisection levels a panel with the checked error `err` (relative)
+/// and the degree `d` is split by at once to meet the tolerance `tol`
+/// (1: halves): for a harmonic analytic in an ellipse about the panel (a
+/// damped peak at the distance `delta` from it) the interpolation error
+/// falls like `rho^-d`, `rho = x + sqrt(1 + x^2)`, `x = delta / h`, and
+/// halving `h` at most squares `rho` and at most doubles it, so the
+/// halves' error is at least `max(err^2, err 2^-d)`; a level is skipped
+/// while that is [`QUARTER_MARGIN`] times `tol` (for 1e-6 and `d = 11`:
+/// quarters for `err > 3e-3`), at most [`MAX_SKIPPED_LEVELS`].
+fn split_levels(err: f64, d: usize, tol: f64) -> u32 {
+    let mut levels = 1;
+    let mut e = err;
+    while levels <= MAX_SKIPPED_LEVELS {
+        e = (e * e).max(e * 0.5f64.powi(d as i32));
+        if !(e > QUARTER_MARGIN * tol) {
+            break;
+        }
+        levels += 1;
+    }
+    levels
+}
+
+/// Most bisection levels [`split_levels`] skips (quarters; eighths saved
+/// 4 % more on ballasted-discrete and cost 10 % on slab-discrete).
+const MAX_SKIPPED_LEVELS: u32 = 1;
 
 /// The test points of the panel `[a, b]` (see [`TEST_POINTS`]): the quarter
 /// points and the midpoint, computed as the halves' midpoints and common
@@ -759,5 +803,54 @@ mod tests {
             names::FREQUENCY
         );
         assert_eq!(t.evaluate(1.0).unwrap()[0], Complex64::new(1.0, 0.0));
+    }
+
+    /// The premise of [`split_levels`]: where it skips the level of the
+    /// halves, the halves would have failed the check. The damped peak of
+    /// the other test (the pinned-pinned shape) on panels of decreasing
+    /// width about, beside and away from the peak; each panel's error and
+    /// its halves' measured as the table's check does (relative, at 401
+    /// points).
+    #[test]
+    fn a_skipped_level_would_have_failed() {
+        let peak = |w: f64| vec![1.0 / Complex64::new(1.0 - w * w, 0.02 * w)];
+        let opts = TableOptions::default();
+        // a table only for its nodes and interpolant
+        let t = HarmonicsTable::new(0.0, 1.0, 1, &opts, |w| {
+            Ok(w.iter().map(|&x| peak(x)).collect())
+        })
+        .unwrap();
+        let error = |a: f64, b: f64| {
+            let panel = Panel {
+                a,
+                b,
+                values: t.node_points(a, b).flat_map(peak).collect(),
+            };
+            let mut out = vec![Complex64::new(0.0, 0.0)];
+            (0..401)
+                .map(|i| {
+                    let x = a + (b - a) * (i as f64 + 0.5) / 401.0;
+                    t.interpolate(&panel, x, &mut out);
+                    relative_error(&out, &peak(x))
+                })
+                .fold(0.0, f64::max)
+        };
+        let mut skipped = 0;
+        for centre in [1.0, 0.97, 1.04, 1.3, 2.0] {
+            for h in [0.8, 0.4, 0.2, 0.1, 0.05, 0.025, 0.0125] {
+                let (a, b) = (centre - h, centre + h);
+                let e = error(a, b);
+                if split_levels(e, opts.degree, opts.rel_tol) > 1 {
+                    skipped += 1;
+                    let halves = error(a, centre).max(error(centre, b));
+                    assert!(
+                        halves > opts.rel_tol,
+                        "[{a}, {b}]: {e:e} quartered, the halves had {halves:e}"
+                    );
+                }
+            }
+        }
+        // the rule was exercised
+        assert!(skipped >= 5, "{skipped} panels quartered");
     }
 }
