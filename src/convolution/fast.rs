@@ -3,6 +3,7 @@
 use std::fmt;
 use std::sync::Arc;
 
+use rayon::prelude::*;
 use realfft::num_complex::Complex;
 use realfft::{ComplexToReal, RealToComplex};
 
@@ -164,13 +165,17 @@ impl FastConvolutionPlan {
         let head_rev: Vec<f64> = g[1..base].iter().rev().copied().collect();
         let support = support(g);
 
-        let mut levels = Vec::new();
-        // FFT lengths planned so far (the plans depend on the sequence)
-        let mut lengths = Vec::new();
-        for (block, level_radix) in level_shapes(capacity, base, radix) {
-            lengths.push(2 * block);
-            levels.push(Self::build_level(g, block, level_radix, support, &lengths)?);
-        }
+        // the levels in parallel, each with the FFT lengths planned up to it
+        // (the plans depend on the sequence): the same levels as in turn
+        let shapes = level_shapes(capacity, base, radix);
+        let lengths: Vec<usize> = shapes.iter().map(|&(block, _)| 2 * block).collect();
+        let levels = shapes
+            .par_iter()
+            .enumerate()
+            .map(|(i, &(block, level_radix))| {
+                Self::build_level(g, block, level_radix, support, &lengths[..=i])
+            })
+            .collect::<Result<Vec<_>, _>>()?;
         let max_block = levels.iter().map(|l| l.block).max().unwrap_or(0);
         let scratch_len = levels
             .iter()
@@ -219,29 +224,36 @@ impl FastConvolutionPlan {
         let len = 2 * block;
         let forward = real_fft_forward_after(lengths);
         let inverse = real_fft_inverse_after(lengths);
-        let mut segment = vec![0.0; len];
-        let mut scratch = forward.make_scratch_vec();
         let width = block + 1;
         let scale = 1.0 / len as f64;
-        let mut spectrum = vec![Complex::new(0.0, 0.0); width];
-        let mut spectra_re = Vec::with_capacity(live * width);
-        let mut spectra_im = Vec::with_capacity(live * width);
-        for i in 0..live {
-            let d = i + 1;
-            let start = (d - 1) * block;
-            // segment[m] = g[start + m] for 1 <= start + m < N, else 0 (g[0] is never used).
-            segment.fill(0.0);
-            let end = (start + len).min(g.len());
-            if start < end {
-                segment[..end - start].copy_from_slice(&g[start..end]);
-            }
-            if start == 0 {
-                segment[0] = 0.0;
-            }
-            forward.process_with_scratch(&mut segment, &mut spectrum, &mut scratch)?;
-            spectra_re.extend(spectrum.iter().map(|c| c.re * scale));
-            spectra_im.extend(spectrum.iter().map(|c| c.im * scale));
-        }
+        let mut spectra_re = vec![0.0; live * width];
+        let mut spectra_im = vec![0.0; live * width];
+        // the segments' spectra in parallel (independent transforms)
+        spectra_re
+            .par_chunks_mut(width)
+            .zip(spectra_im.par_chunks_mut(width))
+            .enumerate()
+            .try_for_each(|(i, (re, im))| -> Result<(), ConvolutionError> {
+                let d = i + 1;
+                let start = (d - 1) * block;
+                // segment[m] = g[start + m] for 1 <= start + m < N, else 0 (g[0] is never used).
+                let mut segment = vec![0.0; len];
+                let end = (start + len).min(g.len());
+                if start < end {
+                    segment[..end - start].copy_from_slice(&g[start..end]);
+                }
+                if start == 0 {
+                    segment[0] = 0.0;
+                }
+                let mut spectrum = vec![Complex::new(0.0, 0.0); width];
+                let mut scratch = forward.make_scratch_vec();
+                forward.process_with_scratch(&mut segment, &mut spectrum, &mut scratch)?;
+                for ((c, r), m) in spectrum.iter().zip(re.iter_mut()).zip(im.iter_mut()) {
+                    *r = c.re * scale;
+                    *m = c.im * scale;
+                }
+                Ok(())
+            })?;
         Ok(Level {
             block,
             radix,
