@@ -33,55 +33,6 @@ pub trait ShortTimeStart: Send + Sync + std::fmt::Debug {
     fn decay_rate(&self) -> f64;
 }
 
-/// Weights per parallel task of [`decaying_weights`].
-const WEIGHT_BLOCK: usize = 2048;
-/// Tasks of [`decaying_weights`] per round (the weights a round computes
-/// past the last one kept are its only extra work).
-const WEIGHT_BLOCKS_PER_ROUND: usize = 4;
-
-/// The weights `w_m = weight(m)`, `m < n` (m/N), of an analytic start that
-/// decays at the rate `gamma` (1/s): kept up to the first `m` with
-/// `|w_m| < 1e-18 max_{j <= m} |w_j|` once `gamma t_m > 10`, zero after it.
-/// Every weight depends on its index only, so they are computed in
-/// parallel blocks, round by round until that cut: the same values as one
-/// after the other.
-fn decaying_weights(
-    n: usize,
-    dt: f64,
-    gamma: f64,
-    weight: impl Fn(usize) -> f64 + Sync,
-) -> Vec<f64> {
-    use rayon::prelude::*;
-    let mut out = vec![0.0; n];
-    if n == 0 {
-        return out;
-    }
-    let mut peak: f64 = 0.0;
-    let mut done = 0;
-    while done < n {
-        let end = (done + WEIGHT_BLOCK * WEIGHT_BLOCKS_PER_ROUND).min(n);
-        out[done..end]
-            .par_chunks_mut(WEIGHT_BLOCK)
-            .enumerate()
-            .for_each(|(c, chunk)| {
-                let m0 = done + c * WEIGHT_BLOCK;
-                for (i, o) in chunk.iter_mut().enumerate() {
-                    *o = weight(m0 + i);
-                }
-            });
-        for m in done..end {
-            let o = out[m].abs();
-            peak = peak.max(o);
-            if m > 0 && o < 1e-18 * peak && gamma * (m as f64 * dt) > 10.0 {
-                out[m + 1..].fill(0.0);
-                return out;
-            }
-        }
-        done = end;
-    }
-    out
-}
-
 /// Smallest decay rate of the analytic part, 1/s (when the rail damping is
 /// very light, `g_A` must still decay within the FFT window).
 const MIN_GAMMA: f64 = 100.0;
@@ -151,10 +102,13 @@ impl ShortTimeStart for EulerBernoulliStart {
                 })
                 .sum()
         };
-        decaying_weights(n, dt, gamma, |m| {
-            if m == 0 {
-                return first(&|s| 1.0 - s / dt);
-            }
+        let mut out = vec![0.0; n];
+        if n == 0 {
+            return out;
+        }
+        out[0] = first(&|s| 1.0 - s / dt);
+        let mut peak: f64 = out[0].abs();
+        for (m, o) in out.iter_mut().enumerate().skip(1) {
             let tm = m as f64 * dt;
             let left = if m == 1 {
                 first(&|s| s / dt)
@@ -162,8 +116,13 @@ impl ShortTimeStart for EulerBernoulliStart {
                 seg(tm - dt, tm, &|s| 1.0 - (tm - s) / dt)
             };
             let right = seg(tm, tm + dt, &|s| 1.0 - (s - tm) / dt);
-            left + right
-        })
+            *o = left + right;
+            peak = peak.max(o.abs());
+            if o.abs() < 1e-18 * peak && gamma * tm > 10.0 {
+                break;
+            }
+        }
+        out
     }
 
     /// `s = (gamma + i W)^(5/2)`, as `z^2 sqrt(z)`.
@@ -320,15 +279,23 @@ impl KelvinVoigtLaw {
             }
             sum
         };
-        decaying_weights(n, dt, self.gamma, |m| {
-            if m == 0 {
-                return seg(0.0, dt, &|s| 1.0 - s / dt);
-            }
+        let mut out = vec![0.0; n];
+        if n == 0 {
+            return out;
+        }
+        out[0] = seg(0.0, dt, &|s| 1.0 - s / dt);
+        let mut peak: f64 = out[0].abs();
+        for (m, o) in out.iter_mut().enumerate().skip(1) {
             let tm = m as f64 * dt;
             let left = seg(tm - dt, tm, &|s| 1.0 - (tm - s) / dt);
             let right = seg(tm, tm + dt, &|s| 1.0 - (s - tm) / dt);
-            left + right
-        })
+            *o = left + right;
+            peak = peak.max(o.abs());
+            if o.abs() < 1e-18 * peak && self.gamma * tm > 10.0 {
+                break;
+            }
+        }
+        out
     }
 }
 
