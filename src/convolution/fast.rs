@@ -165,17 +165,30 @@ impl FastConvolutionPlan {
         let head_rev: Vec<f64> = g[1..base].iter().rev().copied().collect();
         let support = support(g);
 
-        // the levels in parallel, each with the FFT lengths planned up to it
-        // (the plans depend on the sequence): the same levels as in turn
+        // each level with the FFT lengths planned up to it (the plans depend
+        // on the sequence); in parallel when called from outside the rayon
+        // pool (a single run; inside a sweep's task the pool is busy with
+        // the other points, and a caller may hold a lock): the same levels
+        // as in turn
         let shapes = level_shapes(capacity, base, radix);
         let lengths: Vec<usize> = shapes.iter().map(|&(block, _)| 2 * block).collect();
-        let levels = shapes
-            .par_iter()
-            .enumerate()
-            .map(|(i, &(block, level_radix))| {
-                Self::build_level(g, block, level_radix, support, &lengths[..=i])
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let parallel = rayon::current_thread_index().is_none();
+        let build = |(i, &(block, level_radix)): (usize, &(usize, usize))| {
+            Self::build_level(g, block, level_radix, support, &lengths[..=i], parallel)
+        };
+        let levels = if parallel {
+            shapes
+                .par_iter()
+                .enumerate()
+                .map(build)
+                .collect::<Result<Vec<_>, _>>()?
+        } else {
+            shapes
+                .iter()
+                .enumerate()
+                .map(build)
+                .collect::<Result<Vec<_>, _>>()?
+        };
         let max_block = levels.iter().map(|l| l.block).max().unwrap_or(0);
         let scratch_len = levels
             .iter()
@@ -219,6 +232,7 @@ impl FastConvolutionPlan {
         radix: usize,
         support: usize,
         lengths: &[usize],
+        parallel: bool,
     ) -> Result<Level, ConvolutionError> {
         let live = (radix - 1).min(support.div_ceil(block));
         let len = 2 * block;
@@ -228,12 +242,10 @@ impl FastConvolutionPlan {
         let scale = 1.0 / len as f64;
         let mut spectra_re = vec![0.0; live * width];
         let mut spectra_im = vec![0.0; live * width];
-        // the segments' spectra in parallel (independent transforms)
-        spectra_re
-            .par_chunks_mut(width)
-            .zip(spectra_im.par_chunks_mut(width))
-            .enumerate()
-            .try_for_each(|(i, (re, im))| -> Result<(), ConvolutionError> {
+        // the segments' spectra (independent transforms), in parallel if
+        // `parallel`
+        let segment_spectrum =
+            |(i, (re, im)): (usize, (&mut [f64], &mut [f64]))| -> Result<(), ConvolutionError> {
                 let d = i + 1;
                 let start = (d - 1) * block;
                 // segment[m] = g[start + m] for 1 <= start + m < N, else 0 (g[0] is never used).
@@ -253,7 +265,20 @@ impl FastConvolutionPlan {
                     *m = c.im * scale;
                 }
                 Ok(())
-            })?;
+            };
+        if parallel {
+            spectra_re
+                .par_chunks_mut(width)
+                .zip(spectra_im.par_chunks_mut(width))
+                .enumerate()
+                .try_for_each(segment_spectrum)?;
+        } else {
+            spectra_re
+                .chunks_mut(width)
+                .zip(spectra_im.chunks_mut(width))
+                .enumerate()
+                .try_for_each(segment_spectrum)?;
+        }
         Ok(Level {
             block,
             radix,
