@@ -8,8 +8,9 @@ use realfft::num_complex::Complex;
 use realfft::{ComplexToReal, RealToComplex};
 
 use super::{
-    dot, multiply_accumulate, real_fft_forward_after, real_fft_inverse_after, support,
-    validate_kernel, CausalConvolution, ConvolutionError, DEFAULT_BASE_BLOCK, DEFAULT_RADIX,
+    accumulator_to_time, dot, multiply_accumulate, real_fft_forward_after, real_fft_inverse_after,
+    sub_block_spectrum, support, validate_kernel, CausalConvolution, ConvolutionError,
+    DEFAULT_BASE_BLOCK, DEFAULT_RADIX,
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -434,16 +435,16 @@ impl<'a> FastConvolution<'a> {
         } = self;
         let buf = &mut real_buf[..2 * l];
         let spec = &mut spec_buf[..w];
-        let fwd_scratch = &mut scratch[..level.forward.get_scratch_len()];
-        buf[..l].copy_from_slice(&q[a * l..(a + 1) * l]);
-        buf[l..].fill(0.0);
-        level.forward.process_with_scratch(buf, spec, fwd_scratch)?;
-
         let (xr, xi) = (&mut x_re[..w], &mut x_im[..w]);
-        for ((c, r), i) in spec.iter().zip(xr.iter_mut()).zip(xi.iter_mut()) {
-            *r = c.re;
-            *i = c.im;
-        }
+        sub_block_spectrum(
+            level.forward.as_ref(),
+            &q[a * l..(a + 1) * l],
+            buf,
+            spec,
+            scratch,
+            xr,
+            xi,
+        )?;
         let (acc_re, acc_im) = (&mut acc_re[li], &mut acc_im[li]);
         // siblings beyond the kernel's support would add X_a 0
         for b_local in a_local + 1..siblings.min(a_local + 1 + level.live) {
@@ -463,16 +464,7 @@ impl<'a> FastConvolution<'a> {
         // Sub-block b = a + 1 starts now: its accumulator is complete.
         let range = a_local * w..(a_local + 1) * w;
         let (tr, ti) = (&mut acc_re[range.clone()], &mut acc_im[range]);
-        for ((c, r), i) in spec.iter_mut().zip(tr.iter_mut()).zip(ti.iter_mut()) {
-            *c = Complex::new(*r, *i);
-            *r = 0.0;
-            *i = 0.0;
-        }
-        // DC and Nyquist bins of a real signal are real.
-        spec[0].im = 0.0;
-        spec[l].im = 0.0;
-        let inv_scratch = &mut scratch[..level.inverse.get_scratch_len()];
-        level.inverse.process_with_scratch(spec, buf, inv_scratch)?;
+        accumulator_to_time(level.inverse.as_ref(), tr, ti, spec, scratch, buf)?;
         let b_local = a_local + 1;
         let start = parent_start + b_local * l;
         let end = (start + l).min(plan.capacity);

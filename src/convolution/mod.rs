@@ -256,6 +256,53 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     (s[0] + s[1]) + (s[2] + s[3]) + tail
 }
 
+/// The spectrum of a completed sub-block of `L = block.len()` inputs zero-padded to `2L`,
+/// by `forward` (length `2L`), into split storage `x_re`, `x_im` (`L + 1` values each);
+/// `buf` (`2L`), `spec` (`L + 1`) and `scratch` are work space.
+#[inline]
+fn sub_block_spectrum(
+    forward: &dyn RealToComplex<f64>,
+    block: &[f64],
+    buf: &mut [f64],
+    spec: &mut [realfft::num_complex::Complex<f64>],
+    scratch: &mut [realfft::num_complex::Complex<f64>],
+    x_re: &mut [f64],
+    x_im: &mut [f64],
+) -> Result<(), FftError> {
+    let l = block.len();
+    buf[..l].copy_from_slice(block);
+    buf[l..].fill(0.0);
+    forward.process_with_scratch(buf, spec, &mut scratch[..forward.get_scratch_len()])?;
+    for ((c, r), i) in spec.iter().zip(x_re.iter_mut()).zip(x_im.iter_mut()) {
+        *r = c.re;
+        *i = c.im;
+    }
+    Ok(())
+}
+
+/// Moves a finished accumulator (split storage `t_re`, `t_im`, `L + 1` values, cleared) into
+/// `spec` and transforms it back by `inverse` (length `2L`) into `out` (`2L` values); the DC
+/// and Nyquist bins of a real signal are made real.
+#[inline]
+fn accumulator_to_time(
+    inverse: &dyn ComplexToReal<f64>,
+    t_re: &mut [f64],
+    t_im: &mut [f64],
+    spec: &mut [realfft::num_complex::Complex<f64>],
+    scratch: &mut [realfft::num_complex::Complex<f64>],
+    out: &mut [f64],
+) -> Result<(), FftError> {
+    for ((c, r), i) in spec.iter_mut().zip(t_re.iter_mut()).zip(t_im.iter_mut()) {
+        *c = realfft::num_complex::Complex::new(*r, *i);
+        *r = 0.0;
+        *i = 0.0;
+    }
+    let l = spec.len() - 1;
+    spec[0].im = 0.0;
+    spec[l].im = 0.0;
+    inverse.process_with_scratch(spec, out, &mut scratch[..inverse.get_scratch_len()])
+}
+
 /// `t += x * g` elementwise for complex numbers in split (real, imaginary) storage.
 #[inline]
 fn multiply_accumulate(

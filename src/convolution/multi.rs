@@ -17,7 +17,10 @@ use std::fmt;
 use realfft::num_complex::Complex;
 
 use super::fast::Level;
-use super::{dot, multiply_accumulate, CausalConvolution, ConvolutionError, FastConvolutionPlan};
+use super::{
+    accumulator_to_time, dot, multiply_accumulate, sub_block_spectrum, CausalConvolution,
+    ConvolutionError, FastConvolutionPlan,
+};
 
 /// `K` causal convolutions of one input: after `n` calls of [`push`](Self::push) with `q[0],
 /// ..., q[n-1]`, [`histories`](Self::histories) holds `h_k[n] = sum_{j<n} g_k[n-j] q[j]`,
@@ -420,15 +423,16 @@ impl<'a> MultiConvolution<'a> {
         let buf = &mut real_buf[..2 * l];
         let out = &mut out_buf[..2 * l];
         let spec = &mut spec_buf[..w];
-        let fwd_scratch = &mut scratch[..shape.forward.get_scratch_len()];
-        buf[..l].copy_from_slice(&q[a * l..(a + 1) * l]);
-        buf[l..].fill(0.0);
-        shape.forward.process_with_scratch(buf, spec, fwd_scratch)?;
         let (xr, xi) = (&mut x_re[..w], &mut x_im[..w]);
-        for ((c, r), i) in spec.iter().zip(xr.iter_mut()).zip(xi.iter_mut()) {
-            *r = c.re;
-            *i = c.im;
-        }
+        sub_block_spectrum(
+            shape.forward.as_ref(),
+            &q[a * l..(a + 1) * l],
+            buf,
+            spec,
+            scratch,
+            xr,
+            xi,
+        )?;
         let b_local = a_local + 1;
         let start = parent_start + b_local * l;
         let end = (start + l).min(plan.capacity);
@@ -459,16 +463,7 @@ impl<'a> MultiConvolution<'a> {
             let slot = a_local % live;
             let range = slot * w..(slot + 1) * w;
             let (tr, ti) = (&mut acc_re[range.clone()], &mut acc_im[range]);
-            for ((c, r), i) in spec.iter_mut().zip(tr.iter_mut()).zip(ti.iter_mut()) {
-                *c = Complex::new(*r, *i);
-                *r = 0.0;
-                *i = 0.0;
-            }
-            // DC and Nyquist bins of a real signal are real.
-            spec[0].im = 0.0;
-            spec[l].im = 0.0;
-            let inv_scratch = &mut scratch[..level.inverse.get_scratch_len()];
-            level.inverse.process_with_scratch(spec, out, inv_scratch)?;
+            accumulator_to_time(level.inverse.as_ref(), tr, ti, spec, scratch, out)?;
             let f = &mut future[j * n + start..j * n + end];
             for (f, y) in f.iter_mut().zip(&out[l..]) {
                 *f += y;
