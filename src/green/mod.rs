@@ -300,16 +300,13 @@ impl TrackGreen {
         let fft_len = ((opts.initial_window_s / dt).ceil() as usize)
             .next_power_of_two()
             .max(4096);
-        // The analytic part's weights and the first window's inverse FFT
-        // plan (the process-wide cache) depend on no receptance value: on a
+        // The analytic part's weights depend on no receptance value: on a
         // thread of their own while this one evaluates the receptance (the
-        // same weights and plan as in sequence).
+        // same weights as in sequence; each window's inverse FFT is planned
+        // beside its exact band).
         std::thread::scope(|s| {
             let early_start = start.clone();
-            let early = s.spawn(move || {
-                real_fft_inverse_after(&[fft_len]);
-                early_start.weights(dt, n)
-            });
+            let early = s.spawn(move || early_start.weights(dt, n));
             let mut early = Some(early);
             Self::compute(track, v, dt, n, opts, &start, fft_len, || {
                 early

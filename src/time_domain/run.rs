@@ -337,49 +337,35 @@ impl<'s> Solver<'s> {
             let g = &stage.combined;
             let drive = &drive[..cap];
             let (q_s, d_s) = (&mut q[..cap], &mut delta[..cap]);
+            // the march on this stage's contact response (one engine type per arm)
+            macro_rules! march_on {
+                ($response:expr) => {
+                    march_until_steady($response, mc, drive, r.dt, q_s, d_s, &mut monitor)?
+                };
+            }
             let (stats, done, steady) = match (&self.periodic, &stage.plan, &stage.multi) {
-                (None, Some(plan), _) => march_until_steady(
-                    KernelResponse::new(FastConvolution::new(plan), g[0]),
-                    mc,
-                    drive,
-                    r.dt,
-                    q_s,
-                    d_s,
-                    &mut monitor,
-                )?,
-                (None, _, _) => march_until_steady(
-                    KernelResponse::new(direct(g, cap)?, g[0]),
-                    mc,
-                    drive,
-                    r.dt,
-                    q_s,
-                    d_s,
-                    &mut monitor,
-                )?,
-                (Some(pg), _, Some(multi)) => march_until_steady(
-                    periodic_response(pg, MultiConvolution::new(multi), g[0], r.dt),
-                    mc,
-                    drive,
-                    r.dt,
-                    q_s,
-                    d_s,
-                    &mut monitor,
-                )?,
+                (None, Some(plan), _) => {
+                    march_on!(KernelResponse::new(FastConvolution::new(plan), g[0]))
+                }
+                (None, _, _) => march_on!(KernelResponse::new(direct(g, cap)?, g[0])),
+                (Some(pg), _, Some(multi)) => march_on!(periodic_response(
+                    pg,
+                    MultiConvolution::new(multi),
+                    g[0],
+                    r.dt
+                )),
                 (Some(pg), _, None) => {
                     let mut engines = vec![direct(g, cap)?];
                     for (a, b) in &stage.harmonics {
                         engines.push(direct(a, cap)?);
                         engines.push(direct(b, cap)?);
                     }
-                    march_until_steady(
-                        periodic_response(pg, SeparateConvolutions::new(engines), g[0], r.dt),
-                        mc,
-                        drive,
-                        r.dt,
-                        q_s,
-                        d_s,
-                        &mut monitor,
-                    )?
+                    march_on!(periodic_response(
+                        pg,
+                        SeparateConvolutions::new(engines),
+                        g[0],
+                        r.dt
+                    ))
                 }
             };
             if steady || k + 1 == self.capacities.len() {
