@@ -185,22 +185,39 @@ fn max_force_transfer(
     x1: f64,
     x2: f64,
     xtol: f64,
-    freq: impl Fn(f64) -> f64,
-    vel: impl Fn(f64) -> f64,
+    freq: impl Fn(f64) -> f64 + Sync,
+    vel: impl Fn(f64) -> f64 + Sync,
 ) -> Result<(f64, f64), Error> {
-    let mut err: Option<Error> = None;
-    let mut value = |x: f64| -> f64 {
+    use rayon::prelude::*;
+    let point = |x: f64| -> Result<f64, Error> {
         let f = freq(x);
-        match receptance_point(system, f, vel(f)) {
-            Ok(p) => p.force_per_roughness.norm(),
-            Err(e) => {
-                err.get_or_insert(e);
-                f64::NAN
-            }
-        }
+        receptance_point(system, f, vel(f)).map(|p| p.force_per_roughness.norm())
     };
-    let res = crate::math::numerics::bracketed_max(
-        &mut value,
+    // the scan's points are independent: evaluated in parallel, the first
+    // error (in the scan's order) reported as the sequential scan would
+    let h = (x2 - x1) / (SCAN_POINTS - 1) as f64;
+    let scan: Vec<Result<f64, Error>> = (0..SCAN_POINTS)
+        .into_par_iter()
+        .map(|i| point(x1 + h * i as f64))
+        .collect();
+    let mut samples = Vec::with_capacity(SCAN_POINTS);
+    for r in scan {
+        let v = r?;
+        samples.push(v);
+        if !v.is_finite() {
+            break;
+        }
+    }
+    let mut err: Option<Error> = None;
+    let value = |x: f64| -> f64 {
+        point(x).unwrap_or_else(|e| {
+            err.get_or_insert(e);
+            f64::NAN
+        })
+    };
+    let res = crate::math::numerics::bracketed_max_sampled(
+        value,
+        &samples,
         x1,
         x2,
         SCAN_POINTS,

@@ -280,7 +280,7 @@ fn band_tables(
         } else {
             ws.to_vec()
         };
-        evaluate_all(pt, &w, v, m, HarmonicsEvaluation::PerFrequency)
+        evaluate_all(pt, &w, v, m, HarmonicsEvaluation::Grid)
     };
     let lo = HarmonicsTable::new(
         0.0,

@@ -5,6 +5,8 @@
 //! Everything here is deterministic and allocation-light; each routine
 //! returns a [`NumericalError`] instead of an unverified number.
 
+use num_complex::Complex64;
+
 use crate::error::NumericalError;
 
 /// Nodes and weights of the `n`-point Gauss-Legendre rule on `[-1, 1]`
@@ -214,14 +216,39 @@ pub fn bracketed_max<F: FnMut(f64) -> f64>(
 ) -> Result<(f64, f64), NumericalError> {
     let n = n.max(3);
     let h = (b - a) / (n - 1) as f64;
-    let mut best = (0usize, f64::NEG_INFINITY);
+    let mut samples = Vec::with_capacity(n);
     for i in 0..n {
-        let x = a + h * i as f64;
-        let v = f(x);
+        let v = f(a + h * i as f64);
+        samples.push(v);
+        if !v.is_finite() {
+            break;
+        }
+    }
+    bracketed_max_sampled(f, &samples, a, b, n, xtol, what)
+}
+
+/// [`bracketed_max`] with its scan already evaluated: `samples[i] =
+/// f(a + h i)`, `h = (b - a) / (n - 1)`, `n >= 3` points (`n` samples, or
+/// fewer when the scan stopped at its first non-finite sample).
+///
+/// # Errors
+/// [`NumericalError::NonFinite`] at the first non-finite sample or value.
+pub fn bracketed_max_sampled<F: FnMut(f64) -> f64>(
+    mut f: F,
+    samples: &[f64],
+    a: f64,
+    b: f64,
+    n: usize,
+    xtol: f64,
+    what: &'static str,
+) -> Result<(f64, f64), NumericalError> {
+    let h = (b - a) / (n.max(3) - 1) as f64;
+    let mut best = (0usize, f64::NEG_INFINITY);
+    for (i, &v) in samples.iter().enumerate() {
         if !v.is_finite() {
             return Err(NumericalError::NonFinite {
                 what,
-                detail: format!("at x = {x:e}"),
+                detail: format!("at x = {:e}", a + h * i as f64),
             });
         }
         if v > best.1 {
@@ -300,6 +327,24 @@ pub fn expm4(a: &Mat4) -> Mat4 {
         r = mat4_mul(&r, &r);
     }
     r
+}
+
+/// Principal square root by the real formula (no polar form; the branch
+/// of [`Complex64::sqrt`], the cut on the negative real axis following the
+/// sign of the imaginary part). For magnitudes far below overflow
+/// (`|z| < 1e100`: `|z|` is not scaled).
+#[inline]
+pub fn csqrt(z: Complex64) -> Complex64 {
+    let r = (z.re * z.re + z.im * z.im).sqrt();
+    if r == 0.0 {
+        return Complex64::new(0.0, z.im);
+    }
+    let t = (0.5 * (z.re.abs() + r)).sqrt();
+    if z.re >= 0.0 {
+        Complex64::new(t, z.im / (2.0 * t))
+    } else {
+        Complex64::new(z.im.abs() / (2.0 * t), t.copysign(z.im))
+    }
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@
 
 use num_complex::Complex64;
 
-use crate::math::numerics::gauss_legendre;
+use crate::math::numerics::{csqrt, gauss_legendre};
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
@@ -146,38 +146,45 @@ const GAMMA_7_4: f64 = 0.919_062_526_848_883_3;
 /// Gamma(3/2) = sqrt(pi) / 2.
 const GAMMA_3_2: f64 = 0.886_226_925_452_758;
 
-/// Kummer's function `M(c; a + c; -x)` for `x >= 0` (`a, c > 0`;
-/// `gamma_ratio` = `Gamma(a + c) / Gamma(a)`): for `x <= 40` by Kummer's
-/// transformation `e^{-x} M(a; a + c; x)`, a series of positive terms; above
-/// by the asymptotic series `Gamma(a+c)/Gamma(a) x^{-c} sum_s (c)_s (1-a)_s /
-/// s! x^{-s}` (DLMF 13.7.2; the other part is `O(e^{-x})`, below 1e-17 of it).
-fn kummer_m_negative(a: f64, c: f64, gamma_ratio: f64, x: f64) -> f64 {
-    if x <= 40.0 {
-        let (mut term, mut sum) = (1.0, 1.0);
-        let mut n = 0.0;
-        loop {
-            term *= (a + n) / (a + c + n) * x / (n + 1.0);
-            sum += term;
-            n += 1.0;
-            if n > x && term <= 1e-17 * sum {
-                break;
-            }
+/// Kummer's function `M(c; a + c; -x)` for `x >= 0` (`a, c > 0`), in two
+/// parts: for `x <= KUMMER_SWITCH` Kummer's transformation
+/// `e^{-x} M(a; a + c; x)`, whose series of positive terms
+/// [`kummer_series`] sums (without the `e^{-x}`); above it the asymptotic
+/// series `Gamma(a+c)/Gamma(a) x^{-c} sum_s (c)_s (1-a)_s / s! x^{-s}`
+/// (DLMF 13.7.2; the other part is `O(e^{-x})`, below 1e-17 of it), whose
+/// sum [`asymptotic_sum`] gives (without the factor before it).
+const KUMMER_SWITCH: f64 = 40.0;
+
+/// `M(a; a + c; x)` by its series, `x <= KUMMER_SWITCH`.
+fn kummer_series(a: f64, c: f64, x: f64) -> f64 {
+    let (mut term, mut sum) = (1.0, 1.0);
+    let mut n = 0.0;
+    loop {
+        term *= (a + n) / (a + c + n) * x / (n + 1.0);
+        sum += term;
+        n += 1.0;
+        if n > x && term <= 1e-17 * sum {
+            break;
         }
-        (-x).exp() * sum
-    } else {
-        let (mut term, mut sum) = (1.0f64, 1.0f64);
-        for s in 0..200 {
-            let s = s as f64;
-            let next = term * (c + s) * (1.0 - a + s) / ((s + 1.0) * x);
-            if next.abs() >= term.abs() || next.abs() <= 1e-17 * sum.abs() {
-                sum += if next.abs() < term.abs() { next } else { 0.0 };
-                break;
-            }
-            term = next;
-            sum += term;
-        }
-        gamma_ratio * x.powf(-c) * sum
     }
+    sum
+}
+
+/// `sum_s (c)_s (1-a)_s / s! x^{-s}`, `x > KUMMER_SWITCH`, up to its
+/// smallest term.
+fn asymptotic_sum(a: f64, c: f64, x: f64) -> f64 {
+    let (mut term, mut sum) = (1.0f64, 1.0f64);
+    for s in 0..200 {
+        let s = s as f64;
+        let next = term * (c + s) * (1.0 - a + s) / ((s + 1.0) * x);
+        if next.abs() >= term.abs() || next.abs() <= 1e-17 * sum.abs() {
+            sum += if next.abs() < term.abs() { next } else { 0.0 };
+            break;
+        }
+        term = next;
+        sum += term;
+    }
+    sum
 }
 
 /// A start of the form `alpha_A(W) = C p^{-a} (tau (p + b))^{-c}`,
@@ -196,9 +203,12 @@ struct KelvinVoigtLaw {
     gamma: f64,
     tau: f64,
     b: f64,
-    /// `Gamma(a + c)` and `Gamma(a + c) / Gamma(a)`.
-    gamma_ac: f64,
-    gamma_ratio: f64,
+    /// `C tau^{-c} / Gamma(a + c)`, the factor of `t^{a+c-1} e^{-(gamma+b) t}`
+    /// times Kummer's series below the switch.
+    near: f64,
+    /// `C tau^{-c} b^{-c} / Gamma(a)`, the factor of `t^{a-1} e^{-gamma t}`
+    /// times the asymptotic sum above it.
+    far: f64,
 }
 
 impl KelvinVoigtLaw {
@@ -213,6 +223,7 @@ impl KelvinVoigtLaw {
         } else {
             1.0 / tau
         };
+        let near = amplitude * tau.powf(-c) / gamma_ac;
         KelvinVoigtLaw {
             amplitude,
             a,
@@ -220,8 +231,8 @@ impl KelvinVoigtLaw {
             gamma,
             tau,
             b,
-            gamma_ac,
-            gamma_ratio,
+            near,
+            far: near * gamma_ratio * b.powf(-c),
         }
     }
 
@@ -229,11 +240,12 @@ impl KelvinVoigtLaw {
     fn factors(&self, w: f64) -> (Complex64, Complex64, Complex64) {
         let p = Complex64::new(self.gamma, w);
         let z = self.tau * (p + self.b);
-        let pa = if self.a == 1.5 { p * p.sqrt() } else { p };
+        // the real-formula root (Re p, Re z > 0: away from the cut)
+        let pa = if self.a == 1.5 { p * csqrt(p) } else { p };
         let zc = if self.c == 0.25 {
-            z.sqrt().sqrt()
+            csqrt(csqrt(z))
         } else {
-            z.sqrt()
+            csqrt(z)
         };
         (p, pa, zc)
     }
@@ -243,55 +255,73 @@ impl KelvinVoigtLaw {
         self.amplitude / (pa * zc)
     }
 
+    /// `g_A(t)` without `powf`: `a + c - 1` is 3/4 or 1/2 and `a - 1` is
+    /// 1/2 or 0.
     fn green(&self, t: f64) -> f64 {
         if t <= 0.0 {
             return 0.0;
         }
-        self.amplitude
-            * (-self.gamma * t).exp()
-            * self.tau.powf(-self.c)
-            * t.powf(self.a + self.c - 1.0)
-            * kummer_m_negative(self.a, self.c, self.gamma_ratio, self.b * t)
-            / self.gamma_ac
+        let x = self.b * t;
+        let st = t.sqrt();
+        if x <= KUMMER_SWITCH {
+            let power = if self.c == 0.25 { st * st.sqrt() } else { st };
+            self.near
+                * (-(self.gamma + self.b) * t).exp()
+                * power
+                * kummer_series(self.a, self.c, x)
+        } else {
+            let power = if self.a == 1.5 { st } else { 1.0 };
+            self.far * (-self.gamma * t).exp() * power * asymptotic_sum(self.a, self.c, x)
+        }
     }
 
-    /// Weights by Gauss-Legendre (10 points) in `u = s^(1/q)` on every half
-    /// hat, `q = 4` (`t^{3/4}` start) or 2 (`t^{1/2}`), where the integrand
-    /// is a polynomial times an entire function; the half hats before
-    /// `100 tau` are cut into 8 pieces (the start bends on the scale `tau`).
+    /// Weights by Gauss-Legendre (10 points) in `u = s^(1/q)` on every step
+    /// `[k dt, (k+1) dt]`, `q = 4` (`t^{3/4}` start) or 2 (`t^{1/2}`), where
+    /// the integrand is a polynomial times an entire function; the steps
+    /// before `100 tau` are cut into 8 pieces (the start bends on the scale
+    /// `tau`). One set of nodes per step gives both half hats it carries
+    /// (the falling one of weight `k` and the rising one of weight `k + 1`);
+    /// zero once below 1e-18 of the peak after `gamma t > 10`.
     fn weights(&self, dt: f64, n: usize) -> Vec<f64> {
-        let q = if self.c == 0.25 { 4.0 } else { 2.0 };
         let (gx, gw) = gauss_legendre(10);
-        // integral over [s0, s1] of g(s) * hat(s)
-        let seg = |s0: f64, s1: f64, hat: &dyn Fn(f64) -> f64| -> f64 {
+        let quarter = self.c == 0.25;
+        let root = |s: f64| if quarter { s.sqrt().sqrt() } else { s.sqrt() };
+        // (integral of g (s - s0)/dt, integral of g (s1 - s)/dt) over [s0, s1]
+        let step = |k: usize| -> (f64, f64) {
+            let (s0, s1) = (k as f64 * dt, (k + 1) as f64 * dt);
             let pieces = if s1 < 100.0 * self.tau { 8 } else { 1 };
-            let (u0, u1) = (s0.powf(1.0 / q), s1.powf(1.0 / q));
+            let (u0, u1) = (root(s0), root(s1));
             let hu = (u1 - u0) / pieces as f64;
-            let mut sum = 0.0;
+            let (mut rise, mut fall) = (0.0, 0.0);
             for j in 0..pieces {
                 let (a, b) = (u0 + hu * j as f64, u0 + hu * (j + 1) as f64);
                 let (cm, h) = (0.5 * (a + b), 0.5 * (b - a));
                 for (x, wgt) in gx.iter().zip(&gw) {
                     let u = cm + h * x;
-                    let s = u.powf(q);
-                    sum += wgt * h * self.green(s) * hat(s) * q * u.powf(q - 1.0);
+                    // s = u^q, ds = q u^(q-1) du
+                    let (s, jac) = if quarter {
+                        let u2 = u * u;
+                        (u2 * u2, 4.0 * u2 * u)
+                    } else {
+                        (u * u, 2.0 * u)
+                    };
+                    let f = wgt * h * self.green(s) * jac;
+                    rise += f * ((s - s0) / dt);
+                    fall += f * ((s1 - s) / dt);
                 }
             }
-            sum
+            (rise, fall)
         };
         let mut out = vec![0.0; n];
-        if n == 0 {
-            return out;
-        }
-        out[0] = seg(0.0, dt, &|s| 1.0 - s / dt);
-        let mut peak: f64 = out[0].abs();
-        for (m, o) in out.iter_mut().enumerate().skip(1) {
-            let tm = m as f64 * dt;
-            let left = seg(tm - dt, tm, &|s| 1.0 - (tm - s) / dt);
-            let right = seg(tm, tm + dt, &|s| 1.0 - (s - tm) / dt);
-            *o = left + right;
+        let mut peak: f64 = 0.0;
+        // the rising half hat of weight m, from step m - 1
+        let mut rise_before = 0.0;
+        for (m, o) in out.iter_mut().enumerate() {
+            let (rise, fall) = step(m);
+            *o = rise_before + fall;
+            rise_before = rise;
             peak = peak.max(o.abs());
-            if o.abs() < 1e-18 * peak && self.gamma * tm > 10.0 {
+            if o.abs() < 1e-18 * peak && self.gamma * (m as f64 * dt) > 10.0 {
                 break;
             }
         }

@@ -68,6 +68,12 @@ fn band_function(t: &DiscreteTrack, c: f64, w: f64) -> f64 {
 /// Roots in `w` (rad/s, ascending) of the band function at phase `c` below
 /// `f_max` Hz.
 pub(crate) fn band_frequencies(t: &DiscreteTrack, c: f64, f_max: f64) -> Vec<f64> {
+    first_band_frequencies(t, c, f_max, usize::MAX)
+}
+
+/// The lowest `count` of [`band_frequencies`] (the scan stops at the
+/// `count`-th root; the roots are the same to the bit).
+fn first_band_frequencies(t: &DiscreteTrack, c: f64, f_max: f64, count: usize) -> Vec<f64> {
     let (lo, hi) = ((2.0 * PI * SCAN_MIN_HZ).ln(), (2.0 * PI * f_max).ln());
     let mut out = Vec::new();
     let mut prev_w = lo.exp();
@@ -96,6 +102,9 @@ pub(crate) fn band_frequencies(t: &DiscreteTrack, c: f64, f_max: f64) -> Vec<f64
             // accept only small values at the root
             if band_function(t, c, root).abs() < 1e-6 {
                 out.push(root);
+                if out.len() >= count {
+                    break;
+                }
             }
         }
         prev = fv;
@@ -109,23 +118,30 @@ pub(crate) fn band_frequencies(t: &DiscreteTrack, c: f64, f_max: f64) -> Vec<f64
 pub(crate) fn unfolded(t: &DiscreteTrack, k: f64) -> Option<f64> {
     let l = t.p.spacing_m;
     let n = ((k.abs() * l / PI).ceil() as usize).max(1);
-    band_frequencies(t, (k * l).cos(), BAND_SEARCH_MAX_HZ)
+    first_band_frequencies(t, (k * l).cos(), BAND_SEARCH_MAX_HZ, n)
         .get(n - 1)
         .copied()
 }
 
 /// Minimum phase velocity over the first [`CRITICAL_BANDS`] unfolded
-/// bands: a scan of 48 phases per band refined by golden-section search.
+/// bands: a scan of 48 phases per band (evaluated in parallel) refined by
+/// golden-section search.
 pub(crate) fn critical_speed(t: &DiscreteTrack) -> Result<f64, NumericalError> {
+    use rayon::prelude::*;
     let l = t.p.spacing_m;
     // no band below the search limit: a large finite phase velocity (keeps the
     // golden-section search finite)
     let phase = |k: f64| unfolded(t, k).map_or(1e300, |w| w / k);
     let per_band = 48;
+    let scan: Vec<(f64, f64)> = (1..=(per_band * CRITICAL_BANDS))
+        .into_par_iter()
+        .map(|i| {
+            let k = PI / l * i as f64 / per_band as f64;
+            (k, phase(k))
+        })
+        .collect();
     let mut best = (0.0, f64::INFINITY);
-    for i in 1..=(per_band * CRITICAL_BANDS) {
-        let k = PI / l * i as f64 / per_band as f64;
-        let v = phase(k);
+    for (k, v) in scan {
         if v < best.1 {
             best = (k, v);
         }

@@ -141,20 +141,4 @@ pub(super) fn cdiv(a: Complex64, b: Complex64) -> Complex64 {
     )
 }
 
-/// Principal square root by the real formula (no polar form; the branch
-/// of [`Complex64::sqrt`], the cut on the negative real axis following the
-/// sign of the imaginary part). Magnitudes here stay far below overflow
-/// (`|z| < 1e100`), so `|z|` needs no scaling.
-#[inline]
-pub(crate) fn csqrt(z: Complex64) -> Complex64 {
-    let r = (z.re * z.re + z.im * z.im).sqrt();
-    if r == 0.0 {
-        return Complex64::new(0.0, z.im);
-    }
-    let t = (0.5 * (z.re.abs() + r)).sqrt();
-    if z.re >= 0.0 {
-        Complex64::new(t, z.im / (2.0 * t))
-    } else {
-        Complex64::new(z.im.abs() / (2.0 * t), t.copysign(z.im))
-    }
-}
+pub(crate) use crate::math::numerics::csqrt;
