@@ -415,248 +415,240 @@ impl PeriodicGreen {
         let l = pt.spacing_m();
         let omega_l = TWO_PI * v / l;
         let start: Arc<dyn ShortTimeStart> = track.short_time_start();
-        // the analytic part's weights depend on no receptance value: on a
-        // thread of their own while the pool evaluates the harmonics (the
-        // weights use no rayon: a thread a pool worker may wait on)
-        std::thread::scope(|s| -> Result<Self, Error> {
-            let early_start = start.clone();
-            let early = s.spawn(move || early_start.weights(dt, n));
-            let quasi_static = pt.receptance_harmonics(0.0, v, m)?;
-            let nyquist = PI / dt;
-            let mut evals = 1usize;
+        let quasi_static = pt.receptance_harmonics(0.0, v, m)?;
+        let nyquist = PI / dt;
+        let mut evals = 1usize;
 
-            // remainder b_p(W) = alpha_p(W) - delta_p0 alpha_A(W) at W >= 0
-            let remainder = |w: f64, a: &[Complex64]| -> Vec<Complex64> {
-                let mut b = a.to_vec();
-                b[m] -= start.receptance(w);
-                b
-            };
+        // remainder b_p(W) = alpha_p(W) - delta_p0 alpha_A(W) at W >= 0
+        let remainder = |w: f64, a: &[Complex64]| -> Vec<Complex64> {
+            let mut b = a.to_vec();
+            b[m] -= start.receptance(w);
+            b
+        };
 
-            // geometric grid above the exact band
-            let f_pp = pt.pinned_pinned_frequency_hz();
-            let w_u = (TWO_PI * opts.exact_up_to_hz.max(EXACT_PP_FACTOR * f_pp)).min(nyquist);
-            let w_top = nyquist * (2 * opts.aliases + 1) as f64 * 1.01;
-            // nodes on the finest lattice ln W = ln w_u + key ln2 / MAX_POINTS_PER_OCTAVE,
-            // evaluated once and kept as the grid refines
-            let h_min = std::f64::consts::LN_2 / MAX_POINTS_PER_OCTAVE as f64;
-            let w_of = |key: i64| (w_u.ln() + key as f64 * h_min).exp();
-            let mut cache: std::collections::HashMap<i64, Vec<Complex64>> =
-                std::collections::HashMap::new();
-            // the checked tables of the exact band and of the band above it
-            // (HarmonicsEvaluation::Table); a table that cannot be built to its
-            // tolerance (or misses the geometric grid's check) leaves that band
-            // to one quadrature per frequency
-            let tables = match how {
-                HarmonicsEvaluation::Table => {
-                    let (t, e) = band_tables(pt, v, m, w_u, w_top);
-                    evals += e;
-                    t
+        // geometric grid above the exact band
+        let f_pp = pt.pinned_pinned_frequency_hz();
+        let w_u = (TWO_PI * opts.exact_up_to_hz.max(EXACT_PP_FACTOR * f_pp)).min(nyquist);
+        let w_top = nyquist * (2 * opts.aliases + 1) as f64 * 1.01;
+        // nodes on the finest lattice ln W = ln w_u + key ln2 / MAX_POINTS_PER_OCTAVE,
+        // evaluated once and kept as the grid refines
+        let h_min = std::f64::consts::LN_2 / MAX_POINTS_PER_OCTAVE as f64;
+        let w_of = |key: i64| (w_u.ln() + key as f64 * h_min).exp();
+        let mut cache: std::collections::HashMap<i64, Vec<Complex64>> =
+            std::collections::HashMap::new();
+        // the checked tables of the exact band and of the band above it
+        // (HarmonicsEvaluation::Table); a table that cannot be built to its
+        // tolerance (or misses the geometric grid's check) leaves that band
+        // to one quadrature per frequency
+        let tables = match how {
+            HarmonicsEvaluation::Table => {
+                let (t, e) = band_tables(pt, v, m, w_u, w_top);
+                evals += e;
+                t
+            }
+            _ => None,
+        };
+        let from_table = tables.as_ref().and_then(|(_, hi)| {
+            let r = geo_from_table(pt, hi, start.as_ref(), w_u, w_top, v, m);
+            if let Ok((_, _, _, _, e)) = &r {
+                evals += e;
+            }
+            r.ok()
+        });
+        let mut ppo = PERIODIC_POINTS_PER_OCTAVE;
+        let (geo_y, ln0, h_ln, worst_interp) = if let Some((y, ln0, h, worst, _)) = from_table {
+            (y, ln0, h, worst)
+        } else {
+            loop {
+                let stride = (MAX_POINTS_PER_OCTAVE / ppo) as i64;
+                let h_ln = std::f64::consts::LN_2 / ppo as f64;
+                let ln0 = w_u.ln() - 2.0 * h_ln;
+                let npts = ((w_top.ln() + 2.0 * h_ln - ln0) / h_ln).ceil() as usize + 1;
+                let node_key = |j: usize| (j as i64 - 2) * stride;
+                // check points half way between nodes
+                let check_keys: Vec<i64> = (2..npts.saturating_sub(3))
+                    .step_by((npts / 24).max(1))
+                    .map(|j| node_key(j) + stride / 2)
+                    .collect();
+                let mut wanted: Vec<i64> = (0..npts)
+                    .map(node_key)
+                    .chain(check_keys.iter().copied())
+                    .collect();
+                wanted.retain(|k| !cache.contains_key(k));
+                wanted.sort_unstable();
+                wanted.dedup();
+                let ws: Vec<f64> = wanted.iter().map(|&k| w_of(k)).collect();
+                let vals = evaluate_all(pt, &ws, v, m, how)?;
+                evals += vals.len();
+                for (k, a) in wanted.into_iter().zip(vals) {
+                    cache.insert(k, a);
                 }
-                _ => None,
-            };
-            let from_table = tables.as_ref().and_then(|(_, hi)| {
-                let r = geo_from_table(pt, hi, start.as_ref(), w_u, w_top, v, m);
-                if let Ok((_, _, _, _, e)) = &r {
-                    evals += e;
-                }
-                r.ok()
-            });
-            let mut ppo = PERIODIC_POINTS_PER_OCTAVE;
-            let (geo_y, ln0, h_ln, worst_interp) = if let Some((y, ln0, h, worst, _)) = from_table {
-                (y, ln0, h, worst)
-            } else {
-                loop {
-                    let stride = (MAX_POINTS_PER_OCTAVE / ppo) as i64;
-                    let h_ln = std::f64::consts::LN_2 / ppo as f64;
-                    let ln0 = w_u.ln() - 2.0 * h_ln;
-                    let npts = ((w_top.ln() + 2.0 * h_ln - ln0) / h_ln).ceil() as usize + 1;
-                    let node_key = |j: usize| (j as i64 - 2) * stride;
-                    // check points half way between nodes
-                    let check_keys: Vec<i64> = (2..npts.saturating_sub(3))
-                        .step_by((npts / 24).max(1))
-                        .map(|j| node_key(j) + stride / 2)
-                        .collect();
-                    let mut wanted: Vec<i64> = (0..npts)
-                        .map(node_key)
-                        .chain(check_keys.iter().copied())
-                        .collect();
-                    wanted.retain(|k| !cache.contains_key(k));
-                    wanted.sort_unstable();
-                    wanted.dedup();
-                    let ws: Vec<f64> = wanted.iter().map(|&k| w_of(k)).collect();
-                    let vals = evaluate_all(pt, &ws, v, m, how)?;
-                    evals += vals.len();
-                    for (k, a) in wanted.into_iter().zip(vals) {
-                        cache.insert(k, a);
-                    }
-                    let geo_y: Vec<Vec<Complex64>> = (0..npts)
-                        .map(|j| {
-                            let key = node_key(j);
-                            let w = w_of(key);
-                            remainder(w, &cache[&key])
-                                .into_iter()
-                                .map(|b| start.scale_remainder(b, w))
-                                .collect()
-                        })
-                        .collect();
-                    let mut worst: f64 = 0.0;
-                    for &key in &check_keys {
+                let geo_y: Vec<Vec<Complex64>> = (0..npts)
+                    .map(|j| {
+                        let key = node_key(j);
                         let w = w_of(key);
-                        let a = &cache[&key];
-                        let b = remainder(w, a);
-                        let scale = a[m].norm();
-                        for (p, bp) in b.iter().enumerate() {
-                            let y = cubic_ln(&geo_y, ln0, h_ln, w, p);
-                            let err = (start.unscale_remainder(y, w) - bp).norm() / scale;
-                            worst = worst.max(err);
-                        }
+                        remainder(w, &cache[&key])
+                            .into_iter()
+                            .map(|b| start.scale_remainder(b, w))
+                            .collect()
+                    })
+                    .collect();
+                let mut worst: f64 = 0.0;
+                for &key in &check_keys {
+                    let w = w_of(key);
+                    let a = &cache[&key];
+                    let b = remainder(w, a);
+                    let scale = a[m].norm();
+                    for (p, bp) in b.iter().enumerate() {
+                        let y = cubic_ln(&geo_y, ln0, h_ln, w, p);
+                        let err = (start.unscale_remainder(y, w) - bp).norm() / scale;
+                        worst = worst.max(err);
                     }
-                    if worst <= PERIODIC_INTERPOLATION_TOLERANCE {
-                        break (geo_y, ln0, h_ln, worst);
-                    }
-                    if ppo >= MAX_POINTS_PER_OCTAVE || !worst.is_finite() {
-                        return Err(NumericalError::CheckFailed {
+                }
+                if worst <= PERIODIC_INTERPOLATION_TOLERANCE {
+                    break (geo_y, ln0, h_ln, worst);
+                }
+                if ppo >= MAX_POINTS_PER_OCTAVE || !worst.is_finite() {
+                    return Err(NumericalError::CheckFailed {
                     what: "periodic-track kernels (high-frequency interpolant)",
                     detail: format!(
                         "relative error {worst:e} > {PERIODIC_INTERPOLATION_TOLERANCE:e} of |alpha_0| with {ppo} points per octave"
                     ),
                 }
                 .into());
-                    }
-                    ppo *= 2;
+                }
+                ppo *= 2;
+            }
+        };
+
+        let mut fft_len = ((opts.initial_window_s / dt).ceil() as usize)
+            .next_power_of_two()
+            .max(4096);
+        // exact remainders on the uniform grid k dw <= w_u, kept across doublings
+        let mut exact: Vec<Vec<Complex64>> = Vec::new();
+        let mut prev_len = 0usize;
+        let analytic = start.weights(dt, n);
+        // the exact band from its table (any grid spacing, so the
+        // doublings of the FFT period cost no further quadratures)
+        let table = tables.as_ref().map(|(lo, _)| lo);
+        loop {
+            let dw = TWO_PI / (fft_len as f64 * dt);
+            let half = fft_len / 2;
+            let k_u = ((w_u / dw).floor() as usize).min(half);
+            let refine = fft_len.checked_div(prev_len).unwrap_or(1);
+            let fresh_k: Vec<usize> = (0..=k_u)
+                .filter(|&k| !(refine > 1 && k % refine == 0 && k / refine < exact.len()))
+                .collect();
+            let fresh_w: Vec<f64> = fresh_k.iter().map(|&k| k as f64 * dw).collect();
+            let fresh_v = match table {
+                Some(t) => fresh_w
+                    .par_iter()
+                    .map(|&w| t.evaluate(w.min(w_u)))
+                    .collect::<Result<Vec<_>, _>>()?,
+                None => {
+                    let v = evaluate_all(pt, &fresh_w, v, m, how)?;
+                    evals += v.len();
+                    v
                 }
             };
-
-            let mut fft_len = ((opts.initial_window_s / dt).ceil() as usize)
-                .next_power_of_two()
-                .max(4096);
-            // exact remainders on the uniform grid k dw <= w_u, kept across doublings
-            let mut exact: Vec<Vec<Complex64>> = Vec::new();
-            let mut prev_len = 0usize;
-            let analytic = early
-                .join()
-                .unwrap_or_else(|p| std::panic::resume_unwind(p));
-            // the exact band from its table (any grid spacing, so the
-            // doublings of the FFT period cost no further quadratures)
-            let table = tables.as_ref().map(|(lo, _)| lo);
-            loop {
-                let dw = TWO_PI / (fft_len as f64 * dt);
-                let half = fft_len / 2;
-                let k_u = ((w_u / dw).floor() as usize).min(half);
-                let refine = fft_len.checked_div(prev_len).unwrap_or(1);
-                let fresh_k: Vec<usize> = (0..=k_u)
-                    .filter(|&k| !(refine > 1 && k % refine == 0 && k / refine < exact.len()))
-                    .collect();
-                let fresh_w: Vec<f64> = fresh_k.iter().map(|&k| k as f64 * dw).collect();
-                let fresh_v = match table {
-                    Some(t) => fresh_w
-                        .par_iter()
-                        .map(|&w| t.evaluate(w.min(w_u)))
-                        .collect::<Result<Vec<_>, _>>()?,
-                    None => {
-                        let v = evaluate_all(pt, &fresh_w, v, m, how)?;
-                        evals += v.len();
-                        v
-                    }
-                };
-                let mut grid = vec![Vec::new(); k_u + 1];
-                for k in 0..=k_u {
-                    if refine > 1 && k % refine == 0 && k / refine < exact.len() {
-                        grid[k] = std::mem::take(&mut exact[k / refine]);
-                    }
+            let mut grid = vec![Vec::new(); k_u + 1];
+            for k in 0..=k_u {
+                if refine > 1 && k % refine == 0 && k / refine < exact.len() {
+                    grid[k] = std::mem::take(&mut exact[k / refine]);
                 }
-                for ((&k, &w), a) in fresh_k.iter().zip(&fresh_w).zip(&fresh_v) {
-                    grid[k] = remainder(w, a);
-                }
-                exact = grid;
-                prev_len = fft_len;
-                // b_p, p = 0..M, at any W (either sign) on this grid: exact or
-                // interpolated; b_p(-W) = conj(b_{-p}(W))
-                let b_row = |w: f64, out: &mut [Complex64]| {
-                    let aw = w.abs();
-                    let k = (aw / dw).round() as usize;
-                    let on_grid = k <= k_u && (aw - k as f64 * dw).abs() <= 1e-9 * dw;
-                    if w >= 0.0 {
-                        if on_grid {
-                            out.copy_from_slice(&exact[k][m..nh]);
-                        } else {
-                            cubic_ln_row(&geo_y, ln0, h_ln, aw, m..nh, out);
-                            let s = start.unscale_remainder(Complex64::new(1.0, 0.0), aw);
-                            out.iter_mut().for_each(|o| *o *= s);
+            }
+            for ((&k, &w), a) in fresh_k.iter().zip(&fresh_w).zip(&fresh_v) {
+                grid[k] = remainder(w, a);
+            }
+            exact = grid;
+            prev_len = fft_len;
+            // b_p, p = 0..M, at any W (either sign) on this grid: exact or
+            // interpolated; b_p(-W) = conj(b_{-p}(W))
+            let b_row = |w: f64, out: &mut [Complex64]| {
+                let aw = w.abs();
+                let k = (aw / dw).round() as usize;
+                let on_grid = k <= k_u && (aw - k as f64 * dw).abs() <= 1e-9 * dw;
+                if w >= 0.0 {
+                    if on_grid {
+                        out.copy_from_slice(&exact[k][m..nh]);
+                    } else {
+                        cubic_ln_row(&geo_y, ln0, h_ln, aw, m..nh, out);
+                        let s = start.unscale_remainder(Complex64::new(1.0, 0.0), aw);
+                        out.iter_mut().for_each(|o| *o *= s);
+                    }
+                } else {
+                    if on_grid {
+                        for (o, p) in out.iter_mut().zip(m..nh) {
+                            *o = exact[k][nh - 1 - p];
                         }
                     } else {
-                        if on_grid {
-                            for (o, p) in out.iter_mut().zip(m..nh) {
-                                *o = exact[k][nh - 1 - p];
-                            }
-                        } else {
-                            cubic_ln_row(&geo_y, ln0, h_ln, aw, (m..nh).map(|p| nh - 1 - p), out);
-                            let s = start.unscale_remainder(Complex64::new(1.0, 0.0), aw);
-                            out.iter_mut().for_each(|o| *o *= s);
-                        }
-                        out.iter_mut().for_each(|o| *o = o.conj());
+                        cubic_ln_row(&geo_y, ln0, h_ln, aw, (m..nh).map(|p| nh - 1 - p), out);
+                        let s = start.unscale_remainder(Complex64::new(1.0, 0.0), aw);
+                        out.iter_mut().for_each(|o| *o *= s);
                     }
-                };
-                let period_w = TWO_PI / dt;
-                let mut planner = FftPlanner::<f64>::new();
-                let ifft = planner.plan_fft_inverse(fft_len);
-                let scale = 1.0 / fft_len as f64;
-                // p >= 0 only: g_{-p} = conj(g_p) exactly; the spectra of all
-                // harmonics row by row (`rows[j * (M + 1) + p]`), one
-                // interpolation basis and one sinc^2 per frequency
-                let width = m + 1;
-                let mut rows = vec![Complex64::new(0.0, 0.0); fft_len * width];
-                rows.par_chunks_mut(width * 256)
-                    .enumerate()
-                    .for_each(|(c, chunk)| {
-                        let mut b = vec![Complex64::new(0.0, 0.0); width];
-                        for (r, row) in chunk.chunks_mut(width).enumerate() {
-                            let j = c * 256 + r;
-                            let jj = if j <= half {
-                                j as f64
-                            } else {
-                                j as f64 - fft_len as f64
-                            };
-                            let w0 = jj * dw;
-                            for q in -(opts.aliases as i64)..=(opts.aliases as i64) {
-                                let w = w0 + q as f64 * period_w;
-                                b_row(w, &mut b);
-                                let s = sinc2(0.5 * w * dt);
-                                for (o, bp) in row.iter_mut().zip(&b) {
-                                    *o += bp * s;
-                                }
+                    out.iter_mut().for_each(|o| *o = o.conj());
+                }
+            };
+            let period_w = TWO_PI / dt;
+            let mut planner = FftPlanner::<f64>::new();
+            let ifft = planner.plan_fft_inverse(fft_len);
+            let scale = 1.0 / fft_len as f64;
+            // p >= 0 only: g_{-p} = conj(g_p) exactly; the spectra of all
+            // harmonics row by row (`rows[j * (M + 1) + p]`), one
+            // interpolation basis and one sinc^2 per frequency
+            let width = m + 1;
+            let mut rows = vec![Complex64::new(0.0, 0.0); fft_len * width];
+            rows.par_chunks_mut(width * 256)
+                .enumerate()
+                .for_each(|(c, chunk)| {
+                    let mut b = vec![Complex64::new(0.0, 0.0); width];
+                    for (r, row) in chunk.chunks_mut(width).enumerate() {
+                        let j = c * 256 + r;
+                        let jj = if j <= half {
+                            j as f64
+                        } else {
+                            j as f64 - fft_len as f64
+                        };
+                        let w0 = jj * dw;
+                        for q in -(opts.aliases as i64)..=(opts.aliases as i64) {
+                            let w = w0 + q as f64 * period_w;
+                            b_row(w, &mut b);
+                            let s = sinc2(0.5 * w * dt);
+                            for (o, bp) in row.iter_mut().zip(&b) {
+                                *o += bp * s;
                             }
                         }
-                    });
-                let mut kernels: Vec<Vec<Complex64>> = (0..width)
-                    .into_par_iter()
-                    .map(|p| {
-                        let mut spec: Vec<Complex64> =
-                            rows.iter().skip(p).step_by(width).copied().collect();
-                        ifft.process(&mut spec);
-                        spec.iter_mut().for_each(|x| *x *= scale);
-                        spec
-                    })
-                    .collect();
-                drop(rows);
-                let wmax = analytic
-                    .iter()
-                    .zip(&kernels[0])
-                    .map(|(a, b)| (a + b.re).abs())
-                    .fold(0.0, f64::max);
-                let tail = kernels
-                    .iter()
-                    .map(|k| k[half..].iter().map(|x| x.norm()).fold(0.0, f64::max))
-                    .fold(0.0, f64::max);
-                let tail_ratio = if wmax > 0.0 { tail / wmax } else { 0.0 };
-                let enough =
-                    tail_ratio <= PERIODIC_TAIL_TOLERANCE.max(opts.tail_tolerance) || half >= 2 * n;
-                if !enough && fft_len < opts.max_fft_len {
-                    fft_len *= 2;
-                    continue;
-                }
-                if !enough {
-                    return Err(NumericalError::CheckFailed {
+                    }
+                });
+            let mut kernels: Vec<Vec<Complex64>> = (0..width)
+                .into_par_iter()
+                .map(|p| {
+                    let mut spec: Vec<Complex64> =
+                        rows.iter().skip(p).step_by(width).copied().collect();
+                    ifft.process(&mut spec);
+                    spec.iter_mut().for_each(|x| *x *= scale);
+                    spec
+                })
+                .collect();
+            drop(rows);
+            let wmax = analytic
+                .iter()
+                .zip(&kernels[0])
+                .map(|(a, b)| (a + b.re).abs())
+                .fold(0.0, f64::max);
+            let tail = kernels
+                .iter()
+                .map(|k| k[half..].iter().map(|x| x.norm()).fold(0.0, f64::max))
+                .fold(0.0, f64::max);
+            let tail_ratio = if wmax > 0.0 { tail / wmax } else { 0.0 };
+            let enough =
+                tail_ratio <= PERIODIC_TAIL_TOLERANCE.max(opts.tail_tolerance) || half >= 2 * n;
+            if !enough && fft_len < opts.max_fft_len {
+                fft_len *= 2;
+                continue;
+            }
+            if !enough {
+                return Err(NumericalError::CheckFailed {
                     what: "periodic-track kernels",
                     detail: format!(
                         "the kernels have not decayed within {} s (tail {tail_ratio:e} of the peak): the track damping is too light for this model",
@@ -664,74 +656,73 @@ impl PeriodicGreen {
                     ),
                 }
                 .into());
-                }
-                let used = n.min(half);
-                // the mass |w^0| of g_0 (with its analytic start) that the
-                // dropped tails of g_p are measured against
-                let mass0: f64 = analytic
-                    .iter()
-                    .zip(&kernels[0][..used])
-                    .map(|(a, b)| (a + b.re).abs())
-                    .sum();
-                let tail_limit = HARMONIC_TAIL_TOLERANCE * mass0;
-                let mut upper = Vec::with_capacity(m + 1);
-                let mut supports = Vec::with_capacity(m + 1);
-                for (p, k) in kernels.iter_mut().enumerate() {
-                    // g_0 whole (over the period's first half); g_p, p >= 1,
-                    // without the longest tail whose summed |w^p| is at most the
-                    // tail tolerance of the summed |w^0|: the higher harmonics
-                    // ring out much earlier than g_0
-                    let keep = if p == 0 {
-                        used
-                    } else {
-                        let mut tail = 0.0;
-                        let mut keep = used;
-                        while keep > 0 {
-                            tail += k[keep - 1].norm();
-                            if tail > tail_limit {
-                                break;
-                            }
-                            keep -= 1;
-                        }
-                        keep
-                    };
-                    supports.push(keep);
-                    let w: Vec<Complex64> = if p == 0 {
-                        // g_0 is real (its imaginary part is rounding), with
-                        // the analytic start over all n steps
-                        let mut w = vec![Complex64::new(0.0, 0.0); n];
-                        w[..keep].copy_from_slice(&k[..keep]);
-                        for (wi, a) in w.iter_mut().zip(&analytic) {
-                            *wi = Complex64::new(wi.re + a, 0.0);
-                        }
-                        w
-                    } else {
-                        // stored up to its support only
-                        k[..keep].to_vec()
-                    };
-                    upper.push(w);
-                }
-                let weights = upper;
-                return Ok(PeriodicGreen {
-                    dt,
-                    v,
-                    m,
-                    omega_l,
-                    weights,
-                    quasi_static,
-                    supports,
-                    diagnostics: PeriodicDiagnostics {
-                        window_s: fft_len as f64 * dt,
-                        tail_ratio,
-                        harmonic_evaluations: evals,
-                        interpolation_error: worst_interp,
-                        table_error: tables.as_ref().map_or(0.0, |(lo, hi)| {
-                            lo.max_checked_error().max(hi.max_checked_error())
-                        }),
-                    },
-                });
             }
-        })
+            let used = n.min(half);
+            // the mass |w^0| of g_0 (with its analytic start) that the
+            // dropped tails of g_p are measured against
+            let mass0: f64 = analytic
+                .iter()
+                .zip(&kernels[0][..used])
+                .map(|(a, b)| (a + b.re).abs())
+                .sum();
+            let tail_limit = HARMONIC_TAIL_TOLERANCE * mass0;
+            let mut upper = Vec::with_capacity(m + 1);
+            let mut supports = Vec::with_capacity(m + 1);
+            for (p, k) in kernels.iter_mut().enumerate() {
+                // g_0 whole (over the period's first half); g_p, p >= 1,
+                // without the longest tail whose summed |w^p| is at most the
+                // tail tolerance of the summed |w^0|: the higher harmonics
+                // ring out much earlier than g_0
+                let keep = if p == 0 {
+                    used
+                } else {
+                    let mut tail = 0.0;
+                    let mut keep = used;
+                    while keep > 0 {
+                        tail += k[keep - 1].norm();
+                        if tail > tail_limit {
+                            break;
+                        }
+                        keep -= 1;
+                    }
+                    keep
+                };
+                supports.push(keep);
+                let w: Vec<Complex64> = if p == 0 {
+                    // g_0 is real (its imaginary part is rounding), with
+                    // the analytic start over all n steps
+                    let mut w = vec![Complex64::new(0.0, 0.0); n];
+                    w[..keep].copy_from_slice(&k[..keep]);
+                    for (wi, a) in w.iter_mut().zip(&analytic) {
+                        *wi = Complex64::new(wi.re + a, 0.0);
+                    }
+                    w
+                } else {
+                    // stored up to its support only
+                    k[..keep].to_vec()
+                };
+                upper.push(w);
+            }
+            let weights = upper;
+            return Ok(PeriodicGreen {
+                dt,
+                v,
+                m,
+                omega_l,
+                weights,
+                quasi_static,
+                supports,
+                diagnostics: PeriodicDiagnostics {
+                    window_s: fft_len as f64 * dt,
+                    tail_ratio,
+                    harmonic_evaluations: evals,
+                    interpolation_error: worst_interp,
+                    table_error: tables.as_ref().map_or(0.0, |(lo, hi)| {
+                        lo.max_checked_error().max(hi.max_checked_error())
+                    }),
+                },
+            });
+        }
     }
 
     /// Time step, s.

@@ -444,28 +444,7 @@ impl<'s> Solver<'s> {
             }
             .into());
         };
-        let fit_period = 1.0 / r.excitation_hz;
-        // the harmonic balance of the parametric state needs nothing the
-        // march computes: beside it, on a thread of its own, when this run
-        // is not a task of the rayon pool (the balance's quadratures use
-        // the pool, which a pool worker blocked on that thread could starve)
-        let (m, balance) = match &self.periodic {
-            Some(pg)
-                if self.balance_applies(pg, fit_period)
-                    && rayon::current_thread_index().is_none() =>
-            {
-                std::thread::scope(|s| {
-                    let balance = s.spawn(|| self.harmonic_balance(pg, fit_period));
-                    let m = self.march_excitation(excitation);
-                    let balance = balance
-                        .join()
-                        .unwrap_or_else(|p| std::panic::resume_unwind(p));
-                    (m, Some(balance))
-                })
-            }
-            _ => (self.march_excitation(excitation), None),
-        };
-        let m = m?;
+        let m = self.march_excitation(excitation)?;
         let h = &m.history;
         let rec = Record {
             dt: r.dt,
@@ -475,6 +454,7 @@ impl<'s> Solver<'s> {
             z_rail: &h.z_rail,
         };
         let q0 = m.q0;
+        let fit_period = 1.0 / r.excitation_hz;
         let steady = match self.periodic {
             None => steady_state_fitted,
             Some(_) => steady_state_periodic,
@@ -499,10 +479,7 @@ impl<'s> Solver<'s> {
                 )
             }
             Some(pg) => {
-                let par = match balance {
-                    Some(b) => b?,
-                    None => self.parametric_state(pg, excitation, &m, f_rep, fit_period)?,
-                };
+                let par = self.parametric_state(pg, excitation, &m, f_rep, fit_period)?;
                 // the corrugation response: this run less the smooth one
                 let f_td = ss.force_fundamental - par.force_fundamental;
                 let fd = par.sidebands.at(0) * r_phasor;
@@ -576,40 +553,6 @@ impl<'s> Solver<'s> {
         })
     }
 
-    /// Whether the parametric state comes from the harmonic balance: asked
-    /// for, and the fundamental (`1 / fit_period`, s) not a harmonic of the
-    /// support passing (the balance then falls back to the smooth march).
-    fn balance_applies(&self, pg: &PeriodicGreen, fit_period: f64) -> bool {
-        let omega = 2.0 * std::f64::consts::PI / fit_period;
-        self.run.parametric_state == ParametricState::HarmonicBalance
-            && !is_support_harmonic(omega, pg.support_passing_rad_s())
-    }
-
-    /// The parametric state by harmonic balance about the static load and
-    /// the sideband model at the fundamental (`1 / fit_period`, s) about it.
-    fn harmonic_balance(
-        &self,
-        pg: &PeriodicGreen,
-        fit_period: f64,
-    ) -> Result<ParametricRun, Error> {
-        let r = &self.run;
-        let pt = periodic_track(self.system)?;
-        let omega = 2.0 * std::f64::consts::PI / fit_period;
-        let m = pg.harmonics();
-        let (c, d) = balance_compliance(self.system, pt, r.velocity, m, m)?;
-        let (q_max, q_min) = balance_extrema(&d, self.system.contact().static_load());
-        let sidebands = sideband_response(self.system, pt, omega, r.velocity, &c)?;
-        Ok(ParametricRun {
-            method: ParametricState::HarmonicBalance,
-            q_max,
-            q_min,
-            force_fundamental: Complex64::new(0.0, 0.0),
-            balance: d,
-            smooth: None,
-            sidebands,
-        })
-    }
-
     /// The parametric steady state of the run `marched` on the periodic
     /// track `pg` by the run's [`ParametricState`] method, and the sideband
     /// model at the excitation's fundamental (`1 / fit_period`) about it.
@@ -625,11 +568,31 @@ impl<'s> Solver<'s> {
         fit_period: f64,
     ) -> Result<ParametricRun, Error> {
         let r = &self.run;
-        if self.balance_applies(pg, fit_period) {
-            return self.harmonic_balance(pg, fit_period);
-        }
-        let pt = periodic_track(self.system)?;
+        let pt =
+            self.system
+                .track()
+                .periodic()
+                .ok_or_else(|| crate::ParameterError::Inconsistent {
+                    parameter: "track".into(),
+                    reason: "periodic kernels on a continuous track".into(),
+                })?;
         let omega = 2.0 * std::f64::consts::PI / fit_period;
+        let commensurate = is_support_harmonic(omega, pg.support_passing_rad_s());
+        if r.parametric_state == ParametricState::HarmonicBalance && !commensurate {
+            let m = pg.harmonics();
+            let (c, d) = balance_compliance(self.system, pt, r.velocity, m, m)?;
+            let (q_max, q_min) = balance_extrema(&d, marched.q0);
+            let sidebands = sideband_response(self.system, pt, omega, r.velocity, &c)?;
+            return Ok(ParametricRun {
+                method: ParametricState::HarmonicBalance,
+                q_max,
+                q_min,
+                force_fundamental: Complex64::new(0.0, 0.0),
+                balance: d,
+                smooth: None,
+                sidebands,
+            });
+        }
         let smooth = excitation.lines().iter().all(|l| l.phasor_m.norm() == 0.0);
         let own;
         let history = if smooth {
@@ -784,17 +747,6 @@ struct Marched {
     started: Instant,
     march_time: f64,
     analysis: Instant,
-}
-
-/// The system's track as a periodic one.
-fn periodic_track(system: &System) -> Result<&dyn crate::track::PeriodicTrack, Error> {
-    system.track().periodic().ok_or_else(|| {
-        crate::ParameterError::Inconsistent {
-            parameter: "track".into(),
-            reason: "periodic kernels on a continuous track".into(),
-        }
-        .into()
-    })
 }
 
 /// One run with the settings of `settings`: resolve, build the plan, march,
