@@ -170,8 +170,11 @@ pub enum HarmonicsEvaluation {
     PerFrequency,
     /// The default: the exact band from a checked
     /// [`HarmonicsTable`] on `[0, max(exact_up_to_hz, 2 f_pp)]` (piecewise
-    /// Chebyshev, its nodes and test points one quadrature each, in
-    /// parallel) to [`PERIODIC_TABLE_TOLERANCE`], instead of one
+    /// Chebyshev, its nodes and test points one quadrature each, every
+    /// round's sorted batch by [`PeriodicTrack::receptance_harmonics_grid`]:
+    /// a table's nodes lie close together, where a neighbour's converged
+    /// partition saves work, unlike the FFT grid's frequencies of
+    /// [`Self::Grid`]) to [`PERIODIC_TABLE_TOLERANCE`], instead of one
     /// quadrature per frequency of the FFT grid (whose spacing halves with
     /// every doubling of the FFT period); the band above from a second
     /// table in `ln W` ([`PERIODIC_HIGH_TABLE_TOLERANCE`]) sampled on the
@@ -193,7 +196,10 @@ pub enum HarmonicsEvaluation {
 /// (134712.81830 -> 134712.81850 N) and `Q_min` by 1.2e-8 of `Q_max`, far
 /// below the 1e-6 of the harmonic-count criterion; 1100 quadratures
 /// instead of 2284. A tolerance of 1e-5 would take 489 instead of 777 in
-/// the exact band.
+/// the exact band. Warm-starting the tables' batches
+/// ([`PeriodicTrack::receptance_harmonics_grid`]) then moved `Q_max` by
+/// 1.0e-7 relative (134712.8238 -> 134712.8099 N; 988 quadratures instead
+/// of 1100, 14 % fewer instructions in the whole run).
 pub const PERIODIC_TABLE_TOLERANCE: f64 = DEFAULT_TABLE_TOLERANCE;
 
 /// Relative tolerance of the table of the harmonics above the exact band
