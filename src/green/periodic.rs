@@ -198,8 +198,9 @@ pub enum HarmonicsEvaluation {
 /// instead of 2284. A tolerance of 1e-5 would take 489 instead of 777 in
 /// the exact band. Warm-starting the tables' batches
 /// ([`PeriodicTrack::receptance_harmonics_grid`]) then moved `Q_max` by
-/// 1.0e-7 relative (134712.8238 -> 134712.8099 N; 988 quadratures instead
-/// of 1100, 14 % fewer instructions in the whole run).
+/// 1.0e-7 relative at the run's own step of 7.44 us (134712.8238 ->
+/// 134712.8099 N; 988 quadratures before and after, at 7.44 and 7.5 us,
+/// each cheaper: 14 % fewer instructions in the whole run).
 pub const PERIODIC_TABLE_TOLERANCE: f64 = DEFAULT_TABLE_TOLERANCE;
 
 /// Relative tolerance of the table of the harmonics above the exact band
