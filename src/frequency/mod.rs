@@ -461,3 +461,33 @@ pub fn sweep_peak(
         at_band_edge: f - f1 < 0.5 * h || f2 - f < 0.5 * h,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The parallel scan of [`max_force_transfer`] picks the same peak, to
+    /// the bit, as the sequential scan and search of
+    /// [`crate::math::numerics::bracketed_max`] over the same evaluations
+    /// (on the periodic track, where the scan is not continued).
+    #[test]
+    fn parallel_peak_scan_is_the_sequential_one() {
+        let cfg = crate::config::Config::preset("slab-discrete").expect("preset");
+        let system = System::from_config(&cfg).expect("system");
+        let (v, x1, x2) = (84.0, 500f64.ln(), 2000f64.ln());
+        let parallel = max_force_transfer(&system, x1, x2, PEAK_XTOL, f64::exp, |_| v).unwrap();
+        let sequential = crate::math::numerics::bracketed_max(
+            |x| {
+                receptance_point(&system, x.exp(), v)
+                    .map_or(f64::NAN, |p| p.force_per_roughness.norm())
+            },
+            x1,
+            x2,
+            SCAN_POINTS,
+            PEAK_XTOL,
+            "force-transfer peak",
+        )
+        .unwrap();
+        assert_eq!(parallel, (sequential.0.exp(), sequential.1));
+    }
+}

@@ -221,3 +221,25 @@ pub(crate) fn pass_bands_hz(t: &DiscreteTrack, f_max: f64) -> Vec<(f64, f64)> {
     }
     bands
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The scan that stops at the `count`-th root finds the lowest roots of
+    /// the full scan to the bit (the unfolded dispersion and the critical
+    /// speed rely on it), at phases inside the bands and at their edges.
+    #[test]
+    fn first_roots_are_the_full_scans_lowest() {
+        for (name, t) in crate::track::discrete::harmonics::tests::presets() {
+            for c in [1.0, 0.5, 0.0, -0.7, -1.0] {
+                let all = band_frequencies(&t, c, BAND_SEARCH_MAX_HZ);
+                assert!(!all.is_empty(), "{name}, c = {c}: no band");
+                for count in 1..=all.len().min(CRITICAL_BANDS) {
+                    let first = first_band_frequencies(&t, c, BAND_SEARCH_MAX_HZ, count);
+                    assert_eq!(first, all[..count], "{name}, c = {c}, count {count}");
+                }
+            }
+        }
+    }
+}
