@@ -193,6 +193,11 @@ pub fn roots(p: &[Complex64]) -> Result<Vec<Complex64>, NumericalError> {
     Ok(out)
 }
 
+/// The Aberth iteration counts as converged when its largest relative step
+/// stops halving below this: the rounding level of ill-conditioned roots
+/// (the residual check of every root still decides).
+const STALL_REL: f64 = 1e-11;
+
 /// Refines `guess` (one entry per root, from a nearby polynomial) to the
 /// roots of `p` by the Aberth-Ehrlich iteration; falls back to [`roots`]
 /// if the iteration does not converge or a root fails verification.
@@ -207,6 +212,7 @@ pub fn roots_continued(p: &[Complex64], guess: &mut Vec<Complex64>) -> Result<()
     }
     let p = &p[..=n];
     let mut converged = false;
+    let mut last_rel = f64::INFINITY;
     for _ in 0..30 {
         let mut max_rel = 0.0f64;
         for i in 0..n {
@@ -230,10 +236,13 @@ pub fn roots_continued(p: &[Complex64], guess: &mut Vec<Complex64>) -> Result<()
             guess[i] = zi - step;
             max_rel = max_rel.max(step.norm() / zi.norm().max(f64::MIN_POSITIVE));
         }
-        if max_rel <= 1e-14 {
+        // converged, or stalled at the rounding level of ill-conditioned
+        // roots (a close pair of large wavenumbers stalls near 1e-13)
+        if max_rel <= 1e-14 || (max_rel <= STALL_REL && max_rel > 0.5 * last_rel) {
             converged = true;
             break;
         }
+        last_rel = max_rel;
         if !max_rel.is_finite() {
             break;
         }
