@@ -28,6 +28,7 @@ fn default_green_options_are_converged() {
     };
     let reference = green(GreenOptions {
         aliases: 8,
+        max_aliases: 8,
         ..GreenOptions::default()
     });
     let peak = reference
@@ -45,6 +46,7 @@ fn default_green_options_are_converged() {
     let aliases = |p: usize| {
         diff(GreenOptions {
             aliases: p,
+            max_aliases: p,
             ..GreenOptions::default()
         })
     };
@@ -67,4 +69,69 @@ fn default_green_options_are_converged() {
         let d = diff(coarser);
         assert!(d < DEFAULTS_VS_REFERENCE, "{coarser:?}: {d:e}");
     }
+}
+
+/// Largest weight difference of the default (adaptive) folding from a
+/// fixed 48-alias reference on the ballasted track, relative to the
+/// largest weight: the leak tolerance before `t = 0` (1e-8 of the peak),
+/// which bounds the ringing the truncation leaves on both sides of
+/// `t = 0`, with a margin of 3.
+const ADAPTIVE_FOLDING_VS_REFERENCE: f64 = 3e-8;
+
+/// A Timoshenko rail with Kelvin-Voigt damping (the ballasted preset)
+/// has a remainder `alpha_B` falling only like `W^-2`: one alias leaves
+/// 1.3e-5 of the peak ringing at the Nyquist frequency about `t = 0`,
+/// which no FFT period removes (the period grew to 15.6 s at 84 m/s
+/// before the folding adapted). The adaptive folding reaches the
+/// reference within [`ADAPTIVE_FOLDING_VS_REFERENCE`] with a window set by
+/// the decay alone, and a single alias is measurably worse.
+#[test]
+fn adaptive_alias_folding_converges_on_a_timoshenko_rail() {
+    let cfg = wheelrail::config::Config::preset("ballasted").unwrap();
+    let track = cfg.track.track().unwrap();
+    let (v, dt, n) = (84.0, 7.44e-6, 1 << 15);
+    let green = |opts: GreenOptions| TrackGreen::new(track.as_ref(), v, dt, n, &opts).unwrap();
+    let auto = green(GreenOptions::default());
+    let reference = green(GreenOptions {
+        aliases: 48,
+        max_aliases: 48,
+        ..GreenOptions::default()
+    });
+    let one = green(GreenOptions {
+        aliases: 1,
+        max_aliases: 1,
+        max_fft_len: 1 << 17,
+        ..GreenOptions::default()
+    });
+    let peak = reference
+        .weights()
+        .iter()
+        .fold(0.0f64, |a, b| a.max(b.abs()));
+    let diff = |g: &TrackGreen| {
+        g.weights()
+            .iter()
+            .zip(reference.weights())
+            .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()))
+            / peak
+    };
+    let d = auto.diagnostics();
+    assert!(d.aliases > 1, "{d:?}");
+    assert!(
+        d.tail_ratio <= GreenOptions::default().tail_tolerance,
+        "{d:?}"
+    );
+    assert!(d.window_s < 1.0, "{d:?}");
+    let (d_auto, d_one) = (diff(&auto), diff(&one));
+    assert!(
+        d_auto < ADAPTIVE_FOLDING_VS_REFERENCE,
+        "adaptive: {d_auto:e}"
+    );
+    assert!(
+        d_one > 100.0 * d_auto,
+        "one alias: {d_one:e} vs adaptive {d_auto:e}"
+    );
+    eprintln!(
+        "aliases {} window {} s: {d_auto:e}, one alias {d_one:e}",
+        d.aliases, d.window_s
+    );
 }

@@ -28,7 +28,9 @@
 //!   the uniform frequency grid up to [`GreenOptions::exact_up_to_hz`] and
 //!   interpolated above it from exact values on a geometric grid (it is a
 //!   smooth power law there). The FFT period is doubled until the kernel has
-//!   decayed in its second half.
+//!   decayed in the first quarter of its second half; the aliases folded
+//!   grow until the ringing their truncation leaves before `t = 0` (the last
+//!   quarter) is as small ([`GreenOptions::aliases`]).
 
 pub mod periodic;
 mod spectrum;
@@ -44,7 +46,7 @@ use crate::wheelset::WheelsetModes;
 
 pub use periodic::{PeriodicDiagnostics, PeriodicGreen};
 use rayon::prelude::*;
-use spectrum::{exact_band, strided, ALIAS_NODES, ALIAS_STRIDE, BAND_BLOCK, MAIN_STRIDE};
+use spectrum::{exact_band, strided, GeoGrid, ALIAS_NODES, ALIAS_STRIDE, BAND_BLOCK, MAIN_STRIDE};
 pub use spectrum::{BAND_NODE_REACH, BAND_TOLERANCE};
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -215,8 +217,14 @@ pub struct GreenOptions {
     pub exact_up_to_hz: f64,
     /// Points per octave of the geometric grid above `exact_up_to_hz`.
     pub points_per_octave: usize,
-    /// Aliases `p = 1..=aliases` (each sign) folded into the spectrum.
+    /// Aliases `p = 1..=aliases` (each sign) folded into the spectrum at
+    /// first; doubled up to `max_aliases` while what the truncation of the
+    /// series leaves before `t = 0` exceeds `tail_tolerance` of the peak
+    /// (a remainder `alpha_B` that falls slowly, e.g. a Timoshenko rail
+    /// with Kelvin-Voigt damping, whose remainder falls like `W^-2`).
     pub aliases: usize,
+    /// Most aliases folded (`aliases` fixes the folding).
+    pub max_aliases: usize,
     /// Initial FFT period, s.
     pub initial_window_s: f64,
     /// The kernel's largest value in the second half of the FFT period must
@@ -235,6 +243,7 @@ impl Default for GreenOptions {
             exact_up_to_hz: 3000.0,
             points_per_octave: 32,
             aliases: 1,
+            max_aliases: 64,
             initial_window_s: 0.125,
             tail_tolerance: 1e-8,
             max_fft_len: 1 << 23,
@@ -250,6 +259,8 @@ pub struct GreenDiagnostics {
     pub window_s: f64,
     /// Largest |w| in the second half of the period relative to max |w|.
     pub tail_ratio: f64,
+    /// Aliases `p = 1..=aliases` folded into the spectrum.
+    pub aliases: usize,
     /// Exact evaluations of `alpha_r`.
     pub receptance_evaluations: usize,
     /// Decay rate `gamma` of the analytic part, 1/s.
@@ -271,6 +282,13 @@ pub struct TrackGreen {
     start: Arc<dyn ShortTimeStart>,
     diagnostics: GreenDiagnostics,
 }
+
+/// A doubling of the folded aliases must shrink the leak before `t = 0`
+/// at least this much, else the leak is not the truncation of the alias
+/// series and the folding stops (the truncation error falls like
+/// `p^-3` for a remainder `alpha_B ~ W^-2`, 6-8 per doubling measured on
+/// the ballasted track).
+const ALIAS_GAIN: f64 = 2.0;
 
 /// Bins of the kernel's spectrum per parallel task (a few tens of
 /// microseconds of work each).
@@ -337,48 +355,27 @@ impl TrackGreen {
         let mut rx = track.moving_receptance(v)?;
         let nyquist = std::f64::consts::PI / dt;
         let mut evals = 0usize;
-        // geometric grid of y = alpha_B (gamma + i w)^(5/2) above the exact band
+        // geometric grid of y = alpha_B (gamma + i w)^(5/2) above the exact
+        // band, up to the highest alias folded in
         let w_u = (TWO_PI * opts.exact_up_to_hz.max(4.0 * track.highest_cut_on_hz())).min(nyquist);
-        let w_top = nyquist * (2 * opts.aliases + 1) as f64 * 1.01;
-        let h_ln = std::f64::consts::LN_2 / opts.points_per_octave as f64;
-        let ln0 = w_u.ln() - 2.0 * h_ln;
-        let npts = ((w_top.ln() + 2.0 * h_ln - ln0) / h_ln).ceil() as usize + 1;
-        let mut geo_y = Vec::with_capacity(npts);
-        for j in 0..npts {
-            let w = (ln0 + h_ln * j as f64).exp();
-            let ab = rx.evaluate(w)? - alpha_a(w);
-            evals += 1;
-            geo_y.push(start.scale_remainder(ab, w));
-        }
-        let interp = |w: f64| -> Complex64 {
-            // alpha_B at w >= w_u from the 4-point Lagrange interpolant in ln w
-            let x = (w.ln() - ln0) / h_ln;
-            let i0 = ((x.floor() as isize) - 1).clamp(0, npts as isize - 4) as usize;
-            let t = x - i0 as f64;
-            // weights of the cubic through nodes 0, 1, 2, 3 at t
-            let l0 = -(t - 1.0) * (t - 2.0) * (t - 3.0) / 6.0;
-            let l1 = t * (t - 2.0) * (t - 3.0) / 2.0;
-            let l2 = -t * (t - 1.0) * (t - 3.0) / 2.0;
-            let l3 = t * (t - 1.0) * (t - 2.0) / 6.0;
-            let y = geo_y[i0] * l0 + geo_y[i0 + 1] * l1 + geo_y[i0 + 2] * l2 + geo_y[i0 + 3] * l3;
-            start.unscale_remainder(y, w)
-        };
-        // the interpolant is checked against exact values between its nodes
-        let mut worst_interp: f64 = 0.0;
-        for j in (2..npts - 3).step_by((npts / 12).max(1)) {
-            let w = (ln0 + h_ln * (j as f64 + 0.5)).exp();
-            let exact = rx.evaluate(w)?;
-            evals += 1;
-            let err = (interp(w) + alpha_a(w) - exact).norm() / exact.norm();
-            worst_interp = worst_interp.max(err);
-        }
-        if !(worst_interp <= INTERPOLATION_TOLERANCE) {
-            return Err(NumericalError::CheckFailed {
-                what: "track Green's function (high-frequency interpolant)",
-                detail: format!("relative error {worst_interp:e} > {INTERPOLATION_TOLERANCE:e}"),
+        let w_top = |aliases: usize| nyquist * (2 * aliases + 1) as f64 * 1.01;
+        let mut aliases = opts.aliases;
+        let mut geo = GeoGrid::new(w_u, opts.points_per_octave);
+        let mut extend_geo = |geo: &mut GeoGrid, aliases: usize| -> Result<usize, Error> {
+            let n = geo.extend(w_top(aliases), start.as_ref(), &mut |w| rx.evaluate(w))?;
+            if !(geo.worst <= INTERPOLATION_TOLERANCE) {
+                return Err(NumericalError::CheckFailed {
+                    what: "track Green's function (high-frequency interpolant)",
+                    detail: format!(
+                        "relative error {:e} > {INTERPOLATION_TOLERANCE:e}",
+                        geo.worst
+                    ),
+                }
+                .into());
             }
-            .into());
-        }
+            Ok(n)
+        };
+        evals += extend_geo(&mut geo, aliases)?;
 
         // alpha_B on the uniform grid k dw, k dw <= w_u (exact or from the
         // checked interpolant of the band), and the exact values so far,
@@ -388,7 +385,9 @@ impl TrackGreen {
         let period_w = TWO_PI / dt;
         // the FFT lengths planned so far (a plan depends on the sequence)
         let mut planned: Vec<usize> = Vec::new();
-        loop {
+        // the leak of the last folding (more aliases must reduce it)
+        let mut last_leak: Option<(usize, f64)> = None;
+        'window: loop {
             planned.push(fft_len);
             let dw = TWO_PI / (fft_len as f64 * dt);
             let half = fft_len / 2;
@@ -457,170 +456,206 @@ impl TrackGreen {
                     .collect();
                 evals += n_low + n_up;
             }
-            let ab_at = |w: f64| -> Complex64 {
-                let aw = w.abs();
-                let k = (aw / dw).round() as usize;
-                let val = if k <= k_u && (aw - k as f64 * dw).abs() <= 1e-9 * dw {
-                    exact[k]
-                } else {
-                    interp(aw)
-                };
-                if w < 0.0 {
-                    val.conj()
-                } else {
-                    val
-                }
-            };
-            // The spectrum at bin k (W = k dw, x = W dt / 2) is
-            // sum_p alpha_B(W_p) S(W_p) with S(W_p) = sin^2(x) / (x + p pi)^2
-            // (with the hat; 1 without): the alias terms p != 0 sit at
-            // |W_p| >= pi / dt where alpha_B is a smooth power law, so their
-            // sum A(k) (the sin^2 factored out) is interpolated from every
-            // ALIAS_STRIDE-th bin; so is the main term above the exact band
-            // (every MAIN_STRIDE-th bin); both interpolants are checked.
-            let scale = |w: f64, with_hat: bool| {
-                if with_hat {
-                    let x = 0.5 * w * dt;
-                    1.0 / (x * x)
-                } else {
-                    1.0
-                }
-            };
-            let alias_sum = |k: usize, with_hat: bool| -> Complex64 {
-                let w0 = k as f64 * dw;
-                let mut sum = Complex64::new(0.0, 0.0);
-                for p in 1..=opts.aliases {
-                    for sgn in [-1.0, 1.0] {
-                        let w = w0 + sgn * p as f64 * period_w;
-                        sum += ab_at(w) * scale(w, with_hat);
+            loop {
+                let ab_at = |w: f64| -> Complex64 {
+                    let aw = w.abs();
+                    let k = (aw / dw).round() as usize;
+                    let val = if k <= k_u && (aw - k as f64 * dw).abs() <= 1e-9 * dw {
+                        exact[k]
+                    } else {
+                        geo.interp(aw, start.as_ref())
+                    };
+                    if w < 0.0 {
+                        val.conj()
+                    } else {
+                        val
                     }
-                }
-                sum
-            };
-            let main_term = |k: usize, with_hat: bool| -> Complex64 {
-                let w0 = k as f64 * dw;
-                ab_at(w0) * scale(w0, with_hat)
-            };
-            let spectrum = |with_hat: bool| -> Vec<Complex64> {
-                let k_s = (k_u + 1).min(half + 1);
-                let alias_stride = (half / ALIAS_NODES).max(ALIAS_STRIDE);
-                let alias_part = || {
-                    strided(0, half, alias_stride, &|k| alias_sum(k, with_hat))
-                        .unwrap_or_else(|| (0..=half).map(|k| alias_sum(k, with_hat)).collect())
                 };
-                // the main term octave by octave, the stride doubling with the
-                // frequency (its relative variation per bin halves)
-                let main_part = || {
-                    let mut main = Vec::with_capacity((half + 1).saturating_sub(k_s));
-                    let (mut k0, mut stride) = (k_s, MAIN_STRIDE);
-                    while k0 <= half {
-                        let mut k1 = (2 * k0 - 1).min(half);
-                        if half - k1 < k0 {
-                            k1 = half; // a short last octave joins this one
-                        }
-                        match strided(k0, k1, stride, &|k| main_term(k, with_hat)) {
-                            Some(v) => main.extend(v),
-                            None => main.extend((k0..=k1).map(|k| main_term(k, with_hat))),
-                        }
-                        k0 = k1 + 1;
-                        stride *= 2;
-                    }
-                    main
-                };
-                // the two terms and the bins of the spectrum in parallel
-                // (independent values: the same on any number of threads)
-                let (alias, main) = rayon::join(alias_part, main_part);
-                let mut spec = vec![Complex64::new(0.0, 0.0); half + 1];
-                let bin = |k: usize, sk: &mut Complex64| {
-                    let w0 = k as f64 * dw;
-                    let sin2 = if with_hat {
-                        let sn = (0.5 * w0 * dt).sin();
-                        sn * sn
+                // The spectrum at bin k (W = k dw, x = W dt / 2) is
+                // sum_p alpha_B(W_p) S(W_p) with S(W_p) = sin^2(x) / (x + p pi)^2
+                // (with the hat; 1 without): the alias terms p != 0 sit at
+                // |W_p| >= pi / dt where alpha_B is a smooth power law, so their
+                // sum A(k) (the sin^2 factored out) is interpolated from every
+                // ALIAS_STRIDE-th bin; so is the main term above the exact band
+                // (every MAIN_STRIDE-th bin); both interpolants are checked.
+                let scale = |w: f64, with_hat: bool| {
+                    if with_hat {
+                        let x = 0.5 * w * dt;
+                        1.0 / (x * x)
                     } else {
                         1.0
-                    };
-                    *sk = if k < k_s {
-                        let hat = if with_hat { sinc2(0.5 * w0 * dt) } else { 1.0 };
-                        exact[k] * hat + alias[k] * sin2
-                    } else {
-                        (main[k - k_s] + alias[k]) * sin2
-                    };
+                    }
                 };
-                spec.par_chunks_mut(SPECTRUM_CHUNK)
-                    .enumerate()
-                    .for_each(|(c, chunk)| {
-                        for (i, sk) in chunk.iter_mut().enumerate() {
-                            bin(c * SPECTRUM_CHUNK + i, sk);
+                let alias_sum = |k: usize, with_hat: bool| -> Complex64 {
+                    let w0 = k as f64 * dw;
+                    let mut sum = Complex64::new(0.0, 0.0);
+                    for p in 1..=aliases {
+                        for sgn in [-1.0, 1.0] {
+                            let w = w0 + sgn * p as f64 * period_w;
+                            sum += ab_at(w) * scale(w, with_hat);
                         }
-                    });
-                spec[0].im = 0.0;
-                spec[half].im = 0.0;
-                spec
-            };
-            let inverse = |mut spec: Vec<Complex64>| -> Result<Vec<f64>, NumericalError> {
-                let inv = real_fft_inverse_after(&planned);
-                let mut out = vec![0.0; fft_len];
-                inv.process(&mut spec, &mut out)
-                    .map_err(|e| NumericalError::CheckFailed {
-                        what: "track Green's function FFT",
-                        detail: format!("{e}"),
-                    })?;
-                // w_B,m = (1/M) sum_k W_k e^{2 pi i k m / M}
-                let scale = 1.0 / fft_len as f64;
-                out.iter_mut().for_each(|x| *x *= scale);
-                Ok(out)
-            };
-            let out_s = inverse(spectrum(true))?;
-            if let Some(w) = analytic() {
-                weights = w;
-            }
-            let wmax = weights
-                .iter()
-                .zip(&out_s)
-                .map(|(a, b)| (a + b).abs())
-                .fold(0.0, f64::max);
-            let tail = out_s[half..].iter().map(|x| x.abs()).fold(0.0, f64::max);
-            let tail_ratio = if wmax > 0.0 { tail / wmax } else { 0.0 };
-            let enough = tail_ratio <= opts.tail_tolerance || half >= 2 * n;
-            if !enough && fft_len < opts.max_fft_len {
-                fft_len = next_fft_len(&out_s, wmax, fft_len, n, opts);
-                continue;
-            }
-            if !enough {
-                return Err(NumericalError::CheckFailed {
-                    what: "track Green's function",
-                    detail: format!(
-                        "the kernel has not decayed within {} s (tail {tail_ratio:e} of its peak): the track damping is too light for this model",
-                        fft_len as f64 * dt
-                    ),
+                    }
+                    sum
+                };
+                let main_term = |k: usize, with_hat: bool| -> Complex64 {
+                    let w0 = k as f64 * dw;
+                    ab_at(w0) * scale(w0, with_hat)
+                };
+                let spectrum = |with_hat: bool| -> Vec<Complex64> {
+                    let k_s = (k_u + 1).min(half + 1);
+                    let alias_stride = (half / ALIAS_NODES).max(ALIAS_STRIDE);
+                    let alias_part = || {
+                        strided(0, half, alias_stride, &|k| alias_sum(k, with_hat))
+                            .unwrap_or_else(|| (0..=half).map(|k| alias_sum(k, with_hat)).collect())
+                    };
+                    // the main term octave by octave, the stride doubling with the
+                    // frequency (its relative variation per bin halves)
+                    let main_part = || {
+                        let mut main = Vec::with_capacity((half + 1).saturating_sub(k_s));
+                        let (mut k0, mut stride) = (k_s, MAIN_STRIDE);
+                        while k0 <= half {
+                            let mut k1 = (2 * k0 - 1).min(half);
+                            if half - k1 < k0 {
+                                k1 = half; // a short last octave joins this one
+                            }
+                            match strided(k0, k1, stride, &|k| main_term(k, with_hat)) {
+                                Some(v) => main.extend(v),
+                                None => main.extend((k0..=k1).map(|k| main_term(k, with_hat))),
+                            }
+                            k0 = k1 + 1;
+                            stride *= 2;
+                        }
+                        main
+                    };
+                    // the two terms and the bins of the spectrum in parallel
+                    // (independent values: the same on any number of threads)
+                    let (alias, main) = rayon::join(alias_part, main_part);
+                    let mut spec = vec![Complex64::new(0.0, 0.0); half + 1];
+                    let bin = |k: usize, sk: &mut Complex64| {
+                        let w0 = k as f64 * dw;
+                        let sin2 = if with_hat {
+                            let sn = (0.5 * w0 * dt).sin();
+                            sn * sn
+                        } else {
+                            1.0
+                        };
+                        *sk = if k < k_s {
+                            let hat = if with_hat { sinc2(0.5 * w0 * dt) } else { 1.0 };
+                            exact[k] * hat + alias[k] * sin2
+                        } else {
+                            (main[k - k_s] + alias[k]) * sin2
+                        };
+                    };
+                    spec.par_chunks_mut(SPECTRUM_CHUNK)
+                        .enumerate()
+                        .for_each(|(c, chunk)| {
+                            for (i, sk) in chunk.iter_mut().enumerate() {
+                                bin(c * SPECTRUM_CHUNK + i, sk);
+                            }
+                        });
+                    spec[0].im = 0.0;
+                    spec[half].im = 0.0;
+                    spec
+                };
+                let inverse = |mut spec: Vec<Complex64>| -> Result<Vec<f64>, NumericalError> {
+                    let inv = real_fft_inverse_after(&planned);
+                    let mut out = vec![0.0; fft_len];
+                    inv.process(&mut spec, &mut out)
+                        .map_err(|e| NumericalError::CheckFailed {
+                            what: "track Green's function FFT",
+                            detail: format!("{e}"),
+                        })?;
+                    // w_B,m = (1/M) sum_k W_k e^{2 pi i k m / M}
+                    let scale = 1.0 / fft_len as f64;
+                    out.iter_mut().for_each(|x| *x *= scale);
+                    Ok(out)
+                };
+                let out_s = inverse(spectrum(true))?;
+                if let Some(w) = analytic() {
+                    weights = w;
                 }
-                .into());
+                let wmax = weights
+                    .iter()
+                    .zip(&out_s)
+                    .map(|(a, b)| (a + b).abs())
+                    .fold(0.0, f64::max);
+                // the second half of the period: its first quarter holds the
+                // kernel's tail, its last quarter (the times just before 0)
+                // what truncating the alias series leaves (it rings at the
+                // Nyquist frequency on both sides of t = 0 and does not shrink
+                // with the period)
+                let peak = |r: std::ops::Range<usize>| {
+                    out_s[r].iter().map(|x| x.abs()).fold(0.0, f64::max)
+                };
+                let (tail, leak) = (peak(half..half + half / 2), peak(half + half / 2..fft_len));
+                let tail_ratio = if wmax > 0.0 {
+                    tail.max(leak) / wmax
+                } else {
+                    0.0
+                };
+                let folding_helps = last_leak.is_none_or(|(_, l)| leak * ALIAS_GAIN <= l);
+                if leak > opts.tail_tolerance * wmax
+                    && leak > tail
+                    && aliases < opts.max_aliases
+                    && folding_helps
+                {
+                    // twice the aliases, or as many as the leak's decay over the
+                    // last folding (a power of p) predicts for the tolerance
+                    let next = match last_leak {
+                        Some((p0, l0)) if leak > 0.0 => {
+                            let rate = (l0 / leak).ln() / (aliases as f64 / p0 as f64).ln();
+                            let want = (leak / (opts.tail_tolerance * wmax)).powf(1.0 / rate);
+                            ((aliases as f64 * want).ceil() as usize).max(aliases + 1)
+                        }
+                        _ => 2 * aliases,
+                    };
+                    last_leak = Some((aliases, leak));
+                    aliases = next.clamp(1, opts.max_aliases);
+                    evals += extend_geo(&mut geo, aliases)?;
+                    continue;
+                }
+                let enough = tail_ratio <= opts.tail_tolerance || half >= 2 * n;
+                if !enough && fft_len < opts.max_fft_len {
+                    fft_len = next_fft_len(&out_s, wmax, fft_len, n, opts);
+                    continue 'window;
+                }
+                if !enough {
+                    return Err(NumericalError::CheckFailed {
+                        what: "track Green's function",
+                        detail: format!(
+                            "the kernel has not decayed within {} s (tail {tail_ratio:e} of its peak): the track damping is too light for this model",
+                            fft_len as f64 * dt
+                        ),
+                    }
+                    .into());
+                }
+                let used = n.min(half);
+                for (wm, b) in weights.iter_mut().zip(&out_s).take(used) {
+                    *wm += b;
+                }
+                // point values of g_B (no hat): g_B(t_m) = w / dt
+                let gb_points = if opts.point_values {
+                    let out_p = inverse(spectrum(false))?;
+                    out_p[..used].iter().map(|x| x / dt).collect()
+                } else {
+                    Vec::new()
+                };
+                return Ok(TrackGreen {
+                    dt,
+                    v,
+                    weights,
+                    gb_points,
+                    start: start.clone(),
+                    diagnostics: GreenDiagnostics {
+                        window_s: fft_len as f64 * dt,
+                        tail_ratio,
+                        receptance_evaluations: evals,
+                        gamma_per_s: start.decay_rate(),
+                        interpolation_error: geo.worst,
+                        aliases,
+                    },
+                });
             }
-            let used = n.min(half);
-            for (wm, b) in weights.iter_mut().zip(&out_s).take(used) {
-                *wm += b;
-            }
-            // point values of g_B (no hat): g_B(t_m) = w / dt
-            let gb_points = if opts.point_values {
-                let out_p = inverse(spectrum(false))?;
-                out_p[..used].iter().map(|x| x / dt).collect()
-            } else {
-                Vec::new()
-            };
-            return Ok(TrackGreen {
-                dt,
-                v,
-                weights,
-                gb_points,
-                start: start.clone(),
-                diagnostics: GreenDiagnostics {
-                    window_s: fft_len as f64 * dt,
-                    tail_ratio,
-                    receptance_evaluations: evals,
-                    gamma_per_s: start.decay_rate(),
-                    interpolation_error: worst_interp,
-                },
-            });
         }
     }
 

@@ -40,10 +40,15 @@ use num_complex::Complex64;
 use rayon::prelude::*;
 use rustfft::FftPlanner;
 
+mod tables;
+
 use super::{sinc2, GreenOptions};
 use crate::error::{Error, NumericalError};
-use crate::track::discrete::table::{HarmonicsTable, TableOptions, DEFAULT_TABLE_TOLERANCE};
 use crate::track::{PeriodicTrack, ShortTimeStart, Track};
+use tables::{band_tables, cubic_ln_row, evaluate_all, geo_from_table};
+pub use tables::{
+    PERIODIC_HIGH_TABLE_DEGREE, PERIODIC_HIGH_TABLE_TOLERANCE, PERIODIC_TABLE_TOLERANCE,
+};
 
 const TWO_PI: f64 = 2.0 * PI;
 
@@ -120,6 +125,8 @@ pub struct PeriodicDiagnostics {
     pub window_s: f64,
     /// Largest |w^p| in the second half of the period relative to max |w^0|.
     pub tail_ratio: f64,
+    /// Aliases `q = 1..=aliases` (each sign) folded into the spectra.
+    pub aliases: usize,
     /// Frequencies at which the harmonics were evaluated.
     pub harmonic_evaluations: usize,
     /// Worst error of the high-frequency interpolant at its check points,
@@ -186,197 +193,6 @@ pub enum HarmonicsEvaluation {
     Table,
 }
 
-/// Relative tolerance of the exact band's [`HarmonicsTable`]
-/// ([`HarmonicsEvaluation::Table`]), of `max_p |alpha_p|` at its test
-/// points: the table's own default, the quadrature's actual error (about
-/// 1e-6 of `|alpha_0|`; a tighter table chases the quadrature's noise).
-/// Measured on `slab-discrete` at 84 m/s, 30 um / 80 mm, M = 8, dt = 7.5 us:
-/// the tables (both bands) instead of one quadrature per frequency moved the
-/// kernels' weights by 2.3e-8 of the largest, `Q_max` by 1.5e-9 relative
-/// (134712.81830 -> 134712.81850 N) and `Q_min` by 1.2e-8 of `Q_max`, far
-/// below the 1e-6 of the harmonic-count criterion; 1100 quadratures
-/// instead of 2284. A tolerance of 1e-5 would take 489 instead of 777 in
-/// the exact band. Warm-starting the tables' batches
-/// ([`PeriodicTrack::receptance_harmonics_grid`]) then moved `Q_max` by
-/// 1.0e-7 relative at the run's own step of 7.44 us (134712.8238 ->
-/// 134712.8099 N; 988 quadratures before and after, at 7.44 and 7.5 us,
-/// each cheaper: 14 % fewer instructions in the whole run).
-pub const PERIODIC_TABLE_TOLERANCE: f64 = DEFAULT_TABLE_TOLERANCE;
-
-/// Relative tolerance of the table of the harmonics above the exact band
-/// ([`HarmonicsEvaluation::Table`], in `ln W`), of `max_p |alpha_p|` at its
-/// test points: a tenth of [`PERIODIC_INTERPOLATION_TOLERANCE`], so that
-/// the table and the cubic on the finest geometric grid
-/// ([`MAX_POINTS_PER_OCTAVE`], sampled from the table) together meet the
-/// check of the geometric grid against fresh quadratures.
-pub const PERIODIC_HIGH_TABLE_TOLERANCE: f64 = 1e-6;
-
-/// Polynomial degree per panel of the table above the exact band (in
-/// `ln W` the harmonics are smooth over octaves; measured on
-/// `slab-discrete` at 84 m/s, M = 8, 3..202 kHz: 297 quadratures at degree
-/// 17 against 321 at the default 11).
-pub const PERIODIC_HIGH_TABLE_DEGREE: usize = 17;
-
-/// The harmonics at each frequency of `omegas` (rad/s, >= 0, ascending), in
-/// parallel.
-fn evaluate_all(
-    pt: &dyn PeriodicTrack,
-    omegas: &[f64],
-    v: f64,
-    m: usize,
-    how: HarmonicsEvaluation,
-) -> Result<Vec<Vec<Complex64>>, Error> {
-    match how {
-        HarmonicsEvaluation::Grid => pt.receptance_harmonics_grid(omegas, v, m),
-        HarmonicsEvaluation::PerFrequency | HarmonicsEvaluation::Table => omegas
-            .par_iter()
-            .map(|&w| pt.receptance_harmonics(w, v, m))
-            .collect(),
-    }
-}
-
-/// The cubic Lagrange interpolant of every `y[.][p]`, `p` in `ps`, on the
-/// nodes `ln W_j = ln0 + j h` at `w` (rad/s), into `out[.]` (one Lagrange
-/// basis for all of them).
-fn cubic_ln_row(
-    y: &[Vec<Complex64>],
-    ln0: f64,
-    h: f64,
-    w: f64,
-    ps: impl Iterator<Item = usize>,
-    out: &mut [Complex64],
-) {
-    let (i0, [l0, l1, l2, l3]) = cubic_ln_basis(y.len(), ln0, h, w);
-    let (y0, y1, y2, y3) = (&y[i0], &y[i0 + 1], &y[i0 + 2], &y[i0 + 3]);
-    for (o, p) in out.iter_mut().zip(ps) {
-        *o = y0[p] * l0 + y1[p] * l1 + y2[p] * l2 + y3[p] * l3;
-    }
-}
-
-/// The geometric grid's first node `ln W_0` (below `ln w_u` by two steps
-/// `h`), its step `h = ln 2 / MAX_POINTS_PER_OCTAVE` and its node count up
-/// to two steps above `ln w_top` (`w_u`, `w_top` rad/s).
-fn finest_geometric_grid(w_u: f64, w_top: f64) -> (f64, f64, usize) {
-    let h = std::f64::consts::LN_2 / MAX_POINTS_PER_OCTAVE as f64;
-    let ln0 = w_u.ln() - 2.0 * h;
-    let npts = ((w_top.ln() + 2.0 * h - ln0) / h).ceil() as usize + 1;
-    (ln0, h, npts)
-}
-
-/// The tables of [`HarmonicsEvaluation::Table`]: the exact band `[0, w_u]`
-/// (linear in `W`, [`PERIODIC_TABLE_TOLERANCE`]) and the band above over
-/// the finest geometric grid (in `ln W`, [`PERIODIC_HIGH_TABLE_TOLERANCE`],
-/// [`PERIODIC_HIGH_TABLE_DEGREE`]), and the quadratures they took (also
-/// when they failed); `None` if either cannot be built (it does not
-/// converge within its budget: the caller evaluates one quadrature per
-/// frequency instead).
-#[allow(clippy::type_complexity)]
-fn band_tables(
-    pt: &dyn PeriodicTrack,
-    v: f64,
-    m: usize,
-    w_u: f64,
-    w_top: f64,
-) -> (Option<(HarmonicsTable, HarmonicsTable)>, usize) {
-    let nh = 2 * m + 1;
-    let mut evals = 0usize;
-    let mut counted = |ws: &[f64], log: bool| {
-        evals += ws.len();
-        let w: Vec<f64> = if log {
-            ws.iter().map(|u| u.exp()).collect()
-        } else {
-            ws.to_vec()
-        };
-        evaluate_all(pt, &w, v, m, HarmonicsEvaluation::Grid)
-    };
-    let lo = HarmonicsTable::new(
-        0.0,
-        w_u,
-        nh,
-        &TableOptions::with_tolerance(PERIODIC_TABLE_TOLERANCE),
-        |ws| counted(ws, false),
-    );
-    let (ln0, h, npts) = finest_geometric_grid(w_u, w_top);
-    let hi = lo.as_ref().ok().map(|_| {
-        HarmonicsTable::new(
-            ln0,
-            ln0 + (npts - 1) as f64 * h,
-            nh,
-            &TableOptions {
-                degree: PERIODIC_HIGH_TABLE_DEGREE,
-                ..TableOptions::with_tolerance(PERIODIC_HIGH_TABLE_TOLERANCE)
-            },
-            |us| counted(us, true),
-        )
-    });
-    match (lo, hi) {
-        (Ok(lo), Some(Ok(hi))) => (Some((lo, hi)), evals),
-        _ => (None, evals),
-    }
-}
-
-/// Check points of the geometric grid's interpolant: this many, spread
-/// over its nodes, each half way between two nodes.
-const GEOMETRIC_CHECK_POINTS: usize = 24;
-
-/// The scaled remainders on the finest geometric grid from the table `hi`
-/// (in `ln W`), checked as the grid of quadratures is: the cubic on it
-/// against fresh quadratures half way between nodes, to
-/// [`PERIODIC_INTERPOLATION_TOLERANCE`] of `|alpha_0|`. Returns the node
-/// values, `ln W_0`, the step, the worst checked error and the
-/// quadratures of the check.
-///
-/// # Errors
-/// A failed quadrature; [`NumericalError::CheckFailed`] if the check is
-/// missed.
-#[allow(clippy::type_complexity)]
-fn geo_from_table(
-    pt: &dyn PeriodicTrack,
-    hi: &HarmonicsTable,
-    start: &dyn ShortTimeStart,
-    w_u: f64,
-    w_top: f64,
-    v: f64,
-    m: usize,
-) -> Result<(Vec<Vec<Complex64>>, f64, f64, f64, usize), Error> {
-    let (ln0, h, npts) = finest_geometric_grid(w_u, w_top);
-    let (u_lo, u_hi) = hi.range();
-    let scaled = |u: f64| -> Result<Vec<Complex64>, Error> {
-        let w = u.exp();
-        let mut a = hi.evaluate(u.clamp(u_lo, u_hi))?;
-        a[m] -= start.receptance(w);
-        Ok(a.into_iter().map(|b| start.scale_remainder(b, w)).collect())
-    };
-    let geo_y: Vec<Vec<Complex64>> = (0..npts)
-        .into_par_iter()
-        .map(|j| scaled(ln0 + j as f64 * h))
-        .collect::<Result<_, _>>()?;
-    let check_w: Vec<f64> = (2..npts.saturating_sub(3))
-        .step_by((npts / GEOMETRIC_CHECK_POINTS).max(1))
-        .map(|j| (ln0 + (j as f64 + 0.5) * h).exp())
-        .collect();
-    let exact = evaluate_all(pt, &check_w, v, m, HarmonicsEvaluation::PerFrequency)?;
-    let mut worst: f64 = 0.0;
-    for (&w, a) in check_w.iter().zip(&exact) {
-        let scale = a[m].norm();
-        for (p, &ap) in a.iter().enumerate() {
-            let bp = if p == m { ap - start.receptance(w) } else { ap };
-            let y = cubic_ln(&geo_y, ln0, h, w, p);
-            worst = worst.max((start.unscale_remainder(y, w) - bp).norm() / scale);
-        }
-    }
-    if !(worst <= PERIODIC_INTERPOLATION_TOLERANCE) {
-        return Err(NumericalError::CheckFailed {
-            what: "periodic-track kernels (high-frequency table)",
-            detail: format!(
-                "relative error {worst:e} > {PERIODIC_INTERPOLATION_TOLERANCE:e} of |alpha_0|"
-            ),
-        }
-        .into());
-    }
-    Ok((geo_y, ln0, h, worst, check_w.len()))
-}
-
 impl PeriodicGreen {
     /// Computes the weights `w^p_0 .. w^p_{n-1}` of every kernel `g_p`,
     /// `|p| <= m`, for the step `dt` (s) at the velocity `v` (m/s).
@@ -412,6 +228,53 @@ impl PeriodicGreen {
         opts: &GreenOptions,
         how: HarmonicsEvaluation,
     ) -> Result<Self, Error> {
+        // as many aliases as the leak before t = 0 needs (as for the
+        // continuous track, `GreenOptions::aliases`): a kernel set whose
+        // leak exceeds the tail tolerance is computed again with the
+        // folding its decay predicts
+        let tol = PERIODIC_TAIL_TOLERANCE.max(opts.tail_tolerance);
+        let mut aliases = opts.aliases;
+        let mut last: Option<(usize, f64)> = None;
+        loop {
+            let o = GreenOptions { aliases, ..*opts };
+            let leak = match Self::folded(track, v, dt, n, m, &o, how)? {
+                Ok(g) => return Ok(g),
+                Err(leak) => leak,
+            };
+            if aliases >= opts.max_aliases || last.is_some_and(|(_, l)| leak * 2.0 > l) {
+                return Err(NumericalError::CheckFailed {
+                    what: "periodic-track kernels",
+                    detail: format!(
+                        "{leak:e} of the peak leaks before t = 0 with {aliases} aliases folded (tolerance {tol:e})"
+                    ),
+                }
+                .into());
+            }
+            let next = match last {
+                Some((p0, l0)) => {
+                    let rate = (l0 / leak).ln() / (aliases as f64 / p0 as f64).ln();
+                    ((aliases as f64 * (leak / tol).powf(1.0 / rate)).ceil() as usize)
+                        .max(aliases + 1)
+                }
+                None => 2 * aliases,
+            };
+            last = Some((aliases, leak));
+            aliases = next.clamp(1, opts.max_aliases);
+        }
+    }
+
+    /// [`Self::with_evaluation`] with `opts.aliases` folded, or `Err(leak)`
+    /// (relative to the peak) when the leak before `t = 0` exceeds the tail
+    /// tolerance and the tail.
+    fn folded(
+        track: &dyn Track,
+        v: f64,
+        dt: f64,
+        n: usize,
+        m: usize,
+        opts: &GreenOptions,
+        how: HarmonicsEvaluation,
+    ) -> Result<Result<Self, f64>, Error> {
         let pt = track
             .periodic()
             .ok_or_else(|| crate::ParameterError::Inconsistent {
@@ -643,13 +506,25 @@ impl PeriodicGreen {
                 .zip(&kernels[0])
                 .map(|(a, b)| (a + b.re).abs())
                 .fold(0.0, f64::max);
-            let tail = kernels
-                .iter()
-                .map(|k| k[half..].iter().map(|x| x.norm()).fold(0.0, f64::max))
-                .fold(0.0, f64::max);
-            let tail_ratio = if wmax > 0.0 { tail / wmax } else { 0.0 };
-            let enough =
-                tail_ratio <= PERIODIC_TAIL_TOLERANCE.max(opts.tail_tolerance) || half >= 2 * n;
+            // the tail (first quarter of the second half) and the leak of
+            // the truncated alias series before t = 0 (its last quarter)
+            let peak = |r: std::ops::Range<usize>| {
+                kernels
+                    .iter()
+                    .map(|k| k[r.clone()].iter().map(|x| x.norm()).fold(0.0, f64::max))
+                    .fold(0.0, f64::max)
+            };
+            let (tail, leak) = (peak(half..half + half / 2), peak(half + half / 2..fft_len));
+            let tol = PERIODIC_TAIL_TOLERANCE.max(opts.tail_tolerance);
+            if leak > tol * wmax && leak > tail {
+                return Ok(Err(leak / wmax));
+            }
+            let tail_ratio = if wmax > 0.0 {
+                tail.max(leak) / wmax
+            } else {
+                0.0
+            };
+            let enough = tail_ratio <= tol || half >= 2 * n;
             if !enough && fft_len < opts.max_fft_len {
                 fft_len *= 2;
                 continue;
@@ -711,7 +586,7 @@ impl PeriodicGreen {
                 upper.push(w);
             }
             let weights = upper;
-            return Ok(PeriodicGreen {
+            return Ok(Ok(PeriodicGreen {
                 dt,
                 v,
                 m,
@@ -722,13 +597,14 @@ impl PeriodicGreen {
                 diagnostics: PeriodicDiagnostics {
                     window_s: fft_len as f64 * dt,
                     tail_ratio,
+                    aliases: opts.aliases,
                     harmonic_evaluations: evals,
                     interpolation_error: worst_interp,
                     table_error: tables.as_ref().map_or(0.0, |(lo, hi)| {
                         lo.max_checked_error().max(hi.max_checked_error())
                     }),
                 },
-            });
+            }));
         }
     }
 

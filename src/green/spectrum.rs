@@ -6,6 +6,7 @@
 use num_complex::Complex64;
 
 use crate::error::Error;
+use crate::track::ShortTimeStart;
 
 /// Fewest bins between the nodes of the interpolant of the alias terms of
 /// the track spectrum (see [`TrackGreen::new`]).
@@ -233,4 +234,81 @@ pub(super) fn exact_band(
         k0 = k1;
     }
     Ok(out)
+}
+
+/// The remainder `alpha_B` above the exact band from its scaled values
+/// `y = s(W) alpha_B(W)` ([`ShortTimeStart::scale_remainder`]) on the
+/// geometric grid `ln W_j = ln0 + j h` and the 4-point Lagrange cubic in
+/// `ln W`; extended upwards (the nodes kept) when more aliases are folded.
+pub(super) struct GeoGrid {
+    ln0: f64,
+    h: f64,
+    y: Vec<Complex64>,
+    /// Worst relative error of the interpolant at its check points.
+    pub(super) worst: f64,
+}
+
+impl GeoGrid {
+    /// An empty grid whose first node lies two steps below `w_u` (rad/s),
+    /// `points_per_octave` nodes per octave.
+    pub(super) fn new(w_u: f64, points_per_octave: usize) -> Self {
+        let h = std::f64::consts::LN_2 / points_per_octave as f64;
+        GeoGrid {
+            ln0: w_u.ln() - 2.0 * h,
+            h,
+            y: Vec::new(),
+            worst: 0.0,
+        }
+    }
+
+    /// Extends the nodes to two past `w_top` (rad/s) with `alpha_B` from
+    /// `eval` (rad/s -> the exact `alpha_r`, m/N) and checks the new part of
+    /// the interpolant half way between nodes (about 12 checks over the
+    /// whole grid); returns the evaluations made.
+    pub(super) fn extend(
+        &mut self,
+        w_top: f64,
+        start: &dyn ShortTimeStart,
+        eval: &mut dyn FnMut(f64) -> Result<Complex64, Error>,
+    ) -> Result<usize, Error> {
+        let old = self.y.len();
+        let npts = ((w_top.ln() + 2.0 * self.h - self.ln0) / self.h).ceil() as usize + 1;
+        if npts <= old {
+            return Ok(0);
+        }
+        for j in old..npts {
+            let w = (self.ln0 + self.h * j as f64).exp();
+            let ab = eval(w)? - start.receptance(w);
+            self.y.push(start.scale_remainder(ab, w));
+        }
+        let mut evals = npts - old;
+        // check points from the first interval not yet checked (the
+        // whole grid at first)
+        let step = (npts / 12).max(1);
+        let first = if old == 0 {
+            2
+        } else {
+            old.saturating_sub(3).max(2)
+        };
+        for j in (first..npts - 3).step_by(step) {
+            let w = (self.ln0 + self.h * (j as f64 + 0.5)).exp();
+            let exact = eval(w)?;
+            evals += 1;
+            let err = (self.interp(w, start) + start.receptance(w) - exact).norm() / exact.norm();
+            self.worst = self.worst.max(err);
+        }
+        Ok(evals)
+    }
+
+    /// `alpha_B` (m/N) at `w >= w_u` (rad/s) from the 4-point Lagrange
+    /// interpolant in `ln w`.
+    pub(super) fn interp(&self, w: f64, start: &dyn ShortTimeStart) -> Complex64 {
+        let npts = self.y.len();
+        let x = (w.ln() - self.ln0) / self.h;
+        let i0 = ((x.floor() as isize) - 1).clamp(0, npts as isize - 4) as usize;
+        let t = x - i0 as f64;
+        let [l0, l1, l2, l3] = cubic_weights(t);
+        let y = self.y[i0] * l0 + self.y[i0 + 1] * l1 + self.y[i0 + 2] * l2 + self.y[i0 + 3] * l3;
+        start.unscale_remainder(y, w)
+    }
 }

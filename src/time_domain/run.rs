@@ -135,6 +135,7 @@ impl<'s> Solver<'s> {
                 let diag = GreenDiagnostics {
                     window_s: d.window_s,
                     tail_ratio: d.tail_ratio,
+                    aliases: d.aliases,
                     receptance_evaluations: d.harmonic_evaluations,
                     gamma_per_s: system.track().short_time_start().decay_rate(),
                     interpolation_error: d.interpolation_error,
