@@ -46,7 +46,9 @@ use crate::wheelset::WheelsetModes;
 
 pub use periodic::{PeriodicDiagnostics, PeriodicGreen};
 use rayon::prelude::*;
-use spectrum::{exact_band, strided, GeoGrid, ALIAS_NODES, ALIAS_STRIDE, BAND_BLOCK, MAIN_STRIDE};
+use spectrum::{
+    exact_band, next_aliases, strided, GeoGrid, ALIAS_NODES, ALIAS_STRIDE, BAND_BLOCK, MAIN_STRIDE,
+};
 pub use spectrum::{BAND_NODE_REACH, BAND_TOLERANCE};
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -283,13 +285,6 @@ pub struct TrackGreen {
     diagnostics: GreenDiagnostics,
 }
 
-/// A doubling of the folded aliases must shrink the leak before `t = 0`
-/// at least this much, else the leak is not the truncation of the alias
-/// series and the folding stops (the truncation error falls like
-/// `p^-3` for a remainder `alpha_B ~ W^-2`, 6-8 per doubling measured on
-/// the ballasted track).
-const ALIAS_GAIN: f64 = 2.0;
-
 /// Bins of the kernel's spectrum per parallel task (a few tens of
 /// microseconds of work each).
 const SPECTRUM_CHUNK: usize = 4096;
@@ -387,6 +382,7 @@ impl TrackGreen {
         let mut planned: Vec<usize> = Vec::new();
         // the leak of the last folding (more aliases must reduce it)
         let mut last_leak: Option<(usize, f64)> = None;
+        let mut folding_done = false;
         'window: loop {
             planned.push(fft_len);
             let dw = TWO_PI / (fft_len as f64 * dt);
@@ -593,26 +589,22 @@ impl TrackGreen {
                 } else {
                     0.0
                 };
-                let folding_helps = last_leak.is_none_or(|(_, l)| leak * ALIAS_GAIN <= l);
-                if leak > opts.tail_tolerance * wmax
+                let leak_ratio = if wmax > 0.0 { leak / wmax } else { 0.0 };
+                if !folding_done
+                    && leak_ratio > opts.tail_tolerance
                     && leak > tail
                     && aliases < opts.max_aliases
-                    && folding_helps
                 {
-                    // twice the aliases, or as many as the leak's decay over the
-                    // last folding (a power of p) predicts for the tolerance
-                    let next = match last_leak {
-                        Some((p0, l0)) if leak > 0.0 => {
-                            let rate = (l0 / leak).ln() / (aliases as f64 / p0 as f64).ln();
-                            let want = (leak / (opts.tail_tolerance * wmax)).powf(1.0 / rate);
-                            ((aliases as f64 * want).ceil() as usize).max(aliases + 1)
+                    match next_aliases(aliases, leak_ratio, last_leak, opts.tail_tolerance) {
+                        Some(next) => {
+                            last_leak = Some((aliases, leak_ratio));
+                            aliases = next.min(opts.max_aliases);
+                            evals += extend_geo(&mut geo, aliases)?;
+                            continue;
                         }
-                        _ => 2 * aliases,
-                    };
-                    last_leak = Some((aliases, leak));
-                    aliases = next.clamp(1, opts.max_aliases);
-                    evals += extend_geo(&mut geo, aliases)?;
-                    continue;
+                        // the folding does not reach the leak: the window decides
+                        None => folding_done = true,
+                    }
                 }
                 let enough = tail_ratio <= opts.tail_tolerance || half >= 2 * n;
                 if !enough && fft_len < opts.max_fft_len {

@@ -42,6 +42,7 @@ use rustfft::FftPlanner;
 
 mod tables;
 
+use super::spectrum::next_aliases;
 use super::{sinc2, GreenOptions};
 use crate::error::{Error, NumericalError};
 use crate::track::{PeriodicTrack, ShortTimeStart, Track};
@@ -241,7 +242,10 @@ impl PeriodicGreen {
                 Ok(g) => return Ok(g),
                 Err(leak) => leak,
             };
-            if aliases >= opts.max_aliases || last.is_some_and(|(_, l)| leak * 2.0 > l) {
+            let next = (aliases < opts.max_aliases)
+                .then(|| next_aliases(aliases, leak, last, tol))
+                .flatten();
+            let Some(next) = next else {
                 return Err(NumericalError::CheckFailed {
                     what: "periodic-track kernels",
                     detail: format!(
@@ -249,17 +253,9 @@ impl PeriodicGreen {
                     ),
                 }
                 .into());
-            }
-            let next = match last {
-                Some((p0, l0)) => {
-                    let rate = (l0 / leak).ln() / (aliases as f64 / p0 as f64).ln();
-                    ((aliases as f64 * (leak / tol).powf(1.0 / rate)).ceil() as usize)
-                        .max(aliases + 1)
-                }
-                None => 2 * aliases,
             };
             last = Some((aliases, leak));
-            aliases = next.clamp(1, opts.max_aliases);
+            aliases = next.min(opts.max_aliases);
         }
     }
 

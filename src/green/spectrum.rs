@@ -312,3 +312,32 @@ impl GeoGrid {
         start.unscale_remainder(y, w)
     }
 }
+
+/// A further folding of aliases must shrink the leak before `t = 0` at
+/// least this much, else the leak is not the truncation of the alias
+/// series and the folding stops (the truncation error falls like `p^-3`
+/// for a remainder `alpha_B ~ W^-2`: 5-7 per doubling measured on the
+/// ballasted track).
+pub(super) const ALIAS_GAIN: f64 = 2.0;
+
+/// The aliases to fold after `aliases` left the leak `leak` before `t = 0`
+/// (relative to the kernel's peak, above `tol`): twice as many at first,
+/// then as many as the leak's decay since the last folding `last`
+/// (`(aliases, leak)`, read as a power of `p`) predicts for `tol`; `None`
+/// if the last folding did not shrink the leak by [`ALIAS_GAIN`].
+pub(super) fn next_aliases(
+    aliases: usize,
+    leak: f64,
+    last: Option<(usize, f64)>,
+    tol: f64,
+) -> Option<usize> {
+    match last {
+        None => Some((2 * aliases).max(1)),
+        Some((_, l0)) if leak * ALIAS_GAIN > l0 => None,
+        Some((p0, l0)) => {
+            let rate = (l0 / leak).ln() / (aliases as f64 / p0 as f64).ln();
+            let want = (leak / tol).powf(1.0 / rate);
+            Some(((aliases as f64 * want).ceil() as usize).max(aliases + 1))
+        }
+    }
+}
