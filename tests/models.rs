@@ -11,7 +11,8 @@ use num_complex::Complex64;
 use wheelrail::config::{BodyParams, BodyRole, TrackParams, WheelsetParams};
 use wheelrail::contact::{hertz_constant, Contact};
 use wheelrail::track::{
-    min_phase_velocity, residues, MovingResponse, RationalTrack, SlabTrack, Track, WinklerBeam,
+    min_phase_velocity, residues, MovingResponse, RationalTrack, SlabTrack, SlabTrackParams, Track,
+    WinklerBeam,
 };
 use wheelrail::validation::closed_forms::{
     slab_stationary_receptance, winkler_stationary_receptance,
@@ -756,3 +757,47 @@ fn fe_matches_tmm() {
         assert!((a.frequency_hz - b.frequency_hz).abs() < FE_TMM_FREQ_TOL * b.frequency_hz);
     }
 }
+
+/// The static closed form of the two-layer track (any rail beam, any slab
+/// bending stiffness) against the Euler-Bernoulli closed form at `w = 0`,
+/// against its own limits (`kGA -> inf` gives Euler-Bernoulli, `EI_2 -> 0`
+/// the locally reacting slab), and against the track models' residue
+/// receptance at rest and a vanishing frequency on all three beams of the
+/// presets.
+#[test]
+fn two_layer_static_closed_form_meets_the_models_and_its_limits() {
+    use wheelrail::validation::closed_forms::two_layer_static_receptance;
+    let p = TrackParams::default().physics();
+    let eb = two_layer_static_receptance(&p, None).unwrap();
+    let cf = slab_stationary_receptance(&p, 0.0).re;
+    assert_relative_eq!(eb, cf, max_relative = EXACT_CLOSED_FORM_TOL);
+    // a very stiff shear joins the Euler-Bernoulli rail (relative change
+    // about EI k^2 / kGA at the deflection's wavenumber, 1e-9 here)
+    let stiff = two_layer_static_receptance(&p, Some(1e18)).unwrap();
+    assert_relative_eq!(stiff, eb, max_relative = 1e-8);
+    // a vanishing slab bending stiffness joins the locally reacting slab
+    let soft = SlabTrackParams {
+        slab_bending_stiffness_n_m2: 1e-3,
+        ..p
+    };
+    let zero = SlabTrackParams {
+        slab_bending_stiffness_n_m2: 0.0,
+        ..p
+    };
+    let a_soft = two_layer_static_receptance(&soft, None).unwrap();
+    let a_zero = two_layer_static_receptance(&zero, None).unwrap();
+    assert_relative_eq!(a_soft, a_zero, max_relative = 1e-6);
+    // the models (residues at V = 0, 1e-3 Hz) on slab and both ballasted beams
+    for name in ["slab", "ballasted"] {
+        let cfg = wheelrail::config::Config::preset(name).unwrap();
+        let kga = cfg.track.rail_shear().map(|s| s.shear_stiffness_n);
+        let track = cfg.track.track().unwrap();
+        let model = track.receptance(TWO_PI * 1e-3, 0.0).unwrap().re;
+        let closed = two_layer_static_receptance(&cfg.track.physics(), kga).unwrap();
+        assert_relative_eq!(model, closed, max_relative = STATIC_MODEL_TOL);
+    }
+}
+
+/// The residue receptance at 1e-3 Hz against the static closed form: the
+/// frequency's own effect (`m w^2 / k ~ 1e-10`) and the roots' rounding.
+const STATIC_MODEL_TOL: f64 = 1e-8;

@@ -7,7 +7,9 @@
 use num_complex::Complex64;
 use rayon::prelude::*;
 
-use super::closed_forms::{slab_stationary_receptance, winkler_stationary_receptance};
+use super::closed_forms::{
+    slab_stationary_receptance, two_layer_static_receptance, winkler_stationary_receptance,
+};
 use super::{
     reference_value, CaseSpec, Context, SCALING_AMPLITUDE_M, SCALING_VELOCITY, SMALL_AMPLITUDE_M,
 };
@@ -609,9 +611,10 @@ fn green_static_limit(ctx: &Context, _spec: &CaseSpec) -> Result<Measured, Error
     let track = ctx.system.track();
     let g = TrackGreen::new(track, 0.0, 1e-5, 1 << 17, &GreenOptions::default())?;
     let sum: f64 = g.weights().iter().sum();
+    let kga = ctx.config.track.rail_shear().map(|s| s.shear_stiffness_n);
     m_exp(
         sum,
-        slab_stationary_receptance(&ctx.config.track.physics(), 0.0).re,
+        two_layer_static_receptance(&ctx.config.track.physics(), kga)?,
         format!("FFT window {} s", g.diagnostics().window_s),
     )
 }

@@ -4,6 +4,7 @@
 
 use num_complex::Complex64;
 
+use crate::error::NumericalError;
 use crate::track::{SlabTrackParams, WinklerBeam};
 
 const I: Complex64 = Complex64::new(0.0, 1.0);
@@ -53,4 +54,95 @@ pub fn winkler_stationary_receptance(beam: &WinklerBeam, w: f64) -> Complex64 {
     let (ei, m, k, c) = beam.params();
     let q = Complex64::new(m * w * w - k, -w * c) / ei;
     quartic_integral(q) / ei
+}
+
+/// The static point receptance (m/N) of the two-layer track at rest,
+/// `V = 0`, `w = 0`, for an Euler-Bernoulli rail (`kga = None`) or a
+/// Timoshenko rail of shear stiffness `kga` (N), and any slab bending
+/// stiffness `EI_2 >= 0` (0: the locally reacting mass of the ballasted
+/// track). The slab acts on the rail as the foundation
+/// `kappa(k) = k_1 (EI_2 k^4 + k_2) / (EI_2 k^4 + k_1 + k_2)`, so that
+/// `alpha = (1/2pi) int N(k) / D(k) dk` with
+///
+/// - Euler-Bernoulli: `N = E`, `D = EI_1 k^4 E + k_1 S`,
+/// - Timoshenko: `N = (EI_1 k^2 + kGA) E`,
+///   `D = kGA EI_1 k^4 E + k_1 S (EI_1 k^2 + kGA)`,
+///
+/// `E = EI_2 k^4 + k_1 + k_2`, `S = EI_2 k^4 + k_2`: `i` times the sum of
+/// the residues `N / D'` in the upper half plane, at the roots of `D`
+/// (companion matrix). Independent of the residue code of the track
+/// models, which works in the moving frame at every frequency.
+///
+/// # Errors
+/// [`NumericalError`] if the roots cannot be found or one lies on the
+/// real axis (an unsupported rail).
+pub fn two_layer_static_receptance(
+    p: &SlabTrackParams,
+    kga: Option<f64>,
+) -> Result<f64, NumericalError> {
+    let (ei1, ei2) = (p.rail_bending_stiffness_n_m2, p.slab_bending_stiffness_n_m2);
+    let (k1, k2) = (p.pad_stiffness_n_per_m2, p.ground_stiffness_n_per_m2);
+    // polynomials in k, ascending powers
+    let e = [k1 + k2, 0.0, 0.0, 0.0, ei2];
+    let s = [k2, 0.0, 0.0, 0.0, ei2];
+    let (num, den) = match kga {
+        None => (
+            e.to_vec(),
+            add(&mul(&[0.0, 0.0, 0.0, 0.0, ei1], &e), &mul(&[k1], &s)),
+        ),
+        Some(g) => {
+            let b = [g, 0.0, ei1];
+            (
+                mul(&b, &e),
+                add(
+                    &mul(&[0.0, 0.0, 0.0, 0.0, g * ei1], &e),
+                    &mul(&mul(&[k1], &s), &b),
+                ),
+            )
+        }
+    };
+    let c = |v: &[f64]| -> Vec<Complex64> { v.iter().map(|&x| Complex64::new(x, 0.0)).collect() };
+    let (num, den) = (c(&num), c(&den));
+    let deriv: Vec<Complex64> = den
+        .iter()
+        .enumerate()
+        .skip(1)
+        .map(|(j, a)| a * j as f64)
+        .collect();
+    let mut sum = Complex64::new(0.0, 0.0);
+    for z in crate::math::poly::roots(&den)? {
+        if z.im.abs() <= 1e-12 * z.norm() {
+            return Err(NumericalError::CheckFailed {
+                what: "static receptance closed form",
+                detail: format!("root k = {z} on the real axis"),
+            });
+        }
+        if z.im > 0.0 {
+            sum += crate::math::poly::eval(&num, z) / crate::math::poly::eval(&deriv, z);
+        }
+    }
+    Ok((I * sum).re)
+}
+
+/// The product of two polynomials (ascending powers).
+fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; a.len() + b.len() - 1];
+    for (i, x) in a.iter().enumerate() {
+        for (j, y) in b.iter().enumerate() {
+            out[i + j] += x * y;
+        }
+    }
+    out
+}
+
+/// The sum of two polynomials (ascending powers).
+fn add(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; a.len().max(b.len())];
+    for (o, x) in out.iter_mut().zip(a) {
+        *o += x;
+    }
+    for (o, x) in out.iter_mut().zip(b) {
+        *o += x;
+    }
+    out
 }
