@@ -5,6 +5,7 @@
 use num_complex::Complex64;
 
 use crate::error::NumericalError;
+use crate::math::poly::{eval, mul_into, roots};
 use crate::track::{SlabTrackParams, WinklerBeam};
 
 const I: Complex64 = Complex64::new(0.0, 1.0);
@@ -83,26 +84,33 @@ pub fn two_layer_static_receptance(
     let (ei1, ei2) = (p.rail_bending_stiffness_n_m2, p.slab_bending_stiffness_n_m2);
     let (k1, k2) = (p.pad_stiffness_n_per_m2, p.ground_stiffness_n_per_m2);
     // polynomials in k, ascending powers
-    let e = [k1 + k2, 0.0, 0.0, 0.0, ei2];
-    let s = [k2, 0.0, 0.0, 0.0, ei2];
+    let c = |v: &[f64]| -> Vec<Complex64> { v.iter().map(|&x| Complex64::new(x, 0.0)).collect() };
+    let mul = |a: &[Complex64], b: &[Complex64]| {
+        let mut out = Vec::new();
+        mul_into(a, b, &mut out);
+        out
+    };
+    let e = c(&[k1 + k2, 0.0, 0.0, 0.0, ei2]);
+    let s = c(&[k2, 0.0, 0.0, 0.0, ei2]);
     let (num, den) = match kga {
         None => (
-            e.to_vec(),
-            add(&mul(&[0.0, 0.0, 0.0, 0.0, ei1], &e), &mul(&[k1], &s)),
+            e.clone(),
+            add(
+                &mul(&c(&[0.0, 0.0, 0.0, 0.0, ei1]), &e),
+                &mul(&c(&[k1]), &s),
+            ),
         ),
         Some(g) => {
-            let b = [g, 0.0, ei1];
+            let b = c(&[g, 0.0, ei1]);
             (
                 mul(&b, &e),
                 add(
-                    &mul(&[0.0, 0.0, 0.0, 0.0, g * ei1], &e),
-                    &mul(&mul(&[k1], &s), &b),
+                    &mul(&c(&[0.0, 0.0, 0.0, 0.0, g * ei1]), &e),
+                    &mul(&mul(&c(&[k1]), &s), &b),
                 ),
             )
         }
     };
-    let c = |v: &[f64]| -> Vec<Complex64> { v.iter().map(|&x| Complex64::new(x, 0.0)).collect() };
-    let (num, den) = (c(&num), c(&den));
     let deriv: Vec<Complex64> = den
         .iter()
         .enumerate()
@@ -110,7 +118,7 @@ pub fn two_layer_static_receptance(
         .map(|(j, a)| a * j as f64)
         .collect();
     let mut sum = Complex64::new(0.0, 0.0);
-    for z in crate::math::poly::roots(&den)? {
+    for z in roots(&den)? {
         if z.im.abs() <= 1e-12 * z.norm() {
             return Err(NumericalError::CheckFailed {
                 what: "static receptance closed form",
@@ -118,26 +126,15 @@ pub fn two_layer_static_receptance(
             });
         }
         if z.im > 0.0 {
-            sum += crate::math::poly::eval(&num, z) / crate::math::poly::eval(&deriv, z);
+            sum += eval(&num, z) / eval(&deriv, z);
         }
     }
     Ok((I * sum).re)
 }
 
-/// The product of two polynomials (ascending powers).
-fn mul(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0; a.len() + b.len() - 1];
-    for (i, x) in a.iter().enumerate() {
-        for (j, y) in b.iter().enumerate() {
-            out[i + j] += x * y;
-        }
-    }
-    out
-}
-
 /// The sum of two polynomials (ascending powers).
-fn add(a: &[f64], b: &[f64]) -> Vec<f64> {
-    let mut out = vec![0.0; a.len().max(b.len())];
+fn add(a: &[Complex64], b: &[Complex64]) -> Vec<Complex64> {
+    let mut out = vec![Complex64::new(0.0, 0.0); a.len().max(b.len())];
     for (o, x) in out.iter_mut().zip(a) {
         *o += x;
     }
