@@ -220,7 +220,8 @@ pub struct GreenOptions {
     /// Points per octave of the geometric grid above `exact_up_to_hz`.
     pub points_per_octave: usize,
     /// Aliases `p = 1..=aliases` (each sign) folded into the spectrum at
-    /// first; doubled up to `max_aliases` while what the truncation of the
+    /// first; more (doubled, then as many as the decay of the leak
+    /// predicts), up to `max_aliases`, while what the truncation of the
     /// series leaves before `t = 0` exceeds `tail_tolerance` of the peak
     /// (a remainder `alpha_B` that falls slowly, e.g. a Timoshenko rail
     /// with Kelvin-Voigt damping, whose remainder falls like `W^-2`).
