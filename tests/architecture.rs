@@ -52,15 +52,12 @@ fn files(module: &str) -> Vec<std::path::PathBuf> {
     out
 }
 
-/// The top-level modules a file refers to through `crate::name` (code and
-/// doc links alike: a doc link is a dependency of the reader too), leaving
-/// out its `#[cfg(test)]` block, which may use anything.
+/// The top-level modules a file refers to through `crate::name` (code,
+/// unit tests and doc links alike: a doc link is a dependency of the reader
+/// too, and a physics unit test that needs the configuration belongs in
+/// `tests/`).
 fn uses(path: &Path) -> BTreeSet<String> {
-    let text = std::fs::read_to_string(path).unwrap_or_default();
-    let code = match text.find("#[cfg(test)]") {
-        Some(i) => &text[..i],
-        None => &text[..],
-    };
+    let code = std::fs::read_to_string(path).unwrap_or_default();
     let mut out = BTreeSet::new();
     for (i, _) in code.match_indices("crate::") {
         let rest = &code[i + "crate::".len()..];

@@ -616,3 +616,29 @@ fn harmonics_quadrature_meets_its_stated_accuracy() {
         );
     }
 }
+
+/// The parallel scan of the force-transfer peak
+/// (`frequency::peak_in_band_exact`) picks the same peak, to the bit, as
+/// the sequential scan and search of `math::numerics::bracketed_max` over
+/// the same evaluations (on the periodic track, where the scan is not
+/// continued).
+#[test]
+fn parallel_peak_scan_is_the_sequential_one() {
+    use wheelrail::frequency::{peak_in_band_exact, receptance_point, PEAK_XTOL, SCAN_POINTS};
+    let cfg = wheelrail::config::Config::preset("slab-discrete").expect("preset");
+    let system = wheelrail::system::System::from_config(&cfg).expect("system");
+    let (v, f1, f2) = (84.0, 500.0f64, 2000.0f64);
+    let parallel = peak_in_band_exact(&system, v, f1, f2).unwrap();
+    let sequential = wheelrail::math::numerics::bracketed_max(
+        |x| {
+            receptance_point(&system, x.exp(), v).map_or(f64::NAN, |p| p.force_per_roughness.norm())
+        },
+        f1.ln(),
+        f2.ln(),
+        SCAN_POINTS,
+        PEAK_XTOL,
+        "force-transfer peak",
+    )
+    .unwrap();
+    assert_eq!(parallel, (sequential.0.exp(), sequential.1));
+}

@@ -257,10 +257,11 @@ pub fn peak_in_band_exact(system: &System, v: f64, f1: f64, f2: f64) -> Result<(
     max_force_transfer(system, f1.ln(), f2.ln(), PEAK_XTOL, f64::exp, |_| v)
 }
 
-/// Points of the scan of [`max_force_transfer`] (a logarithmic grid).
-const SCAN_POINTS: usize = 400;
-/// Golden-section tolerance of the peak search, in `ln f`.
-const PEAK_XTOL: f64 = 1e-9;
+/// Points of the scan of the force-transfer peak searches (a logarithmic
+/// grid).
+pub const SCAN_POINTS: usize = 400;
+/// Golden-section tolerance of the peak searches, in `ln f`.
+pub const PEAK_XTOL: f64 = 1e-9;
 /// A scan point whose continued value lies within this (relative) of the
 /// largest continued value is re-evaluated exactly: far above the error of
 /// a continued evaluation (its roots converge to 1e-14 relative and pass
@@ -460,34 +461,4 @@ pub fn sweep_peak(
         force_per_roughness_n_per_m: v,
         at_band_edge: f - f1 < 0.5 * h || f2 - f < 0.5 * h,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The parallel scan of [`max_force_transfer`] picks the same peak, to
-    /// the bit, as the sequential scan and search of
-    /// [`crate::math::numerics::bracketed_max`] over the same evaluations
-    /// (on the periodic track, where the scan is not continued).
-    #[test]
-    fn parallel_peak_scan_is_the_sequential_one() {
-        let cfg = crate::config::Config::preset("slab-discrete").expect("preset");
-        let system = System::from_config(&cfg).expect("system");
-        let (v, x1, x2) = (84.0, 500f64.ln(), 2000f64.ln());
-        let parallel = max_force_transfer(&system, x1, x2, PEAK_XTOL, f64::exp, |_| v).unwrap();
-        let sequential = crate::math::numerics::bracketed_max(
-            |x| {
-                receptance_point(&system, x.exp(), v)
-                    .map_or(f64::NAN, |p| p.force_per_roughness.norm())
-            },
-            x1,
-            x2,
-            SCAN_POINTS,
-            PEAK_XTOL,
-            "force-transfer peak",
-        )
-        .unwrap();
-        assert_eq!(parallel, (sequential.0.exp(), sequential.1));
-    }
 }
