@@ -45,8 +45,9 @@ mod tables;
 use super::spectrum::next_aliases;
 use super::{sinc2, GreenOptions};
 use crate::error::{Error, NumericalError};
+use crate::track::discrete::table::HarmonicsTable;
 use crate::track::{PeriodicTrack, ShortTimeStart, Track};
-use tables::{band_tables, cubic_ln_row, evaluate_all, geo_from_table};
+use tables::{cubic_ln_row, evaluate_all, exact_band_table, geo_from_table, high_band_table};
 pub use tables::{
     PERIODIC_HIGH_TABLE_DEGREE, PERIODIC_HIGH_TABLE_TOLERANCE, PERIODIC_TABLE_TOLERANCE,
 };
@@ -236,9 +237,10 @@ impl PeriodicGreen {
         let tol = PERIODIC_TAIL_TOLERANCE.max(opts.tail_tolerance);
         let mut aliases = opts.aliases;
         let mut last: Option<(usize, f64)> = None;
+        let mut exact_table = None;
         loop {
             let o = GreenOptions { aliases, ..*opts };
-            let leak = match Self::folded(track, v, dt, n, m, &o, how)? {
+            let leak = match Self::folded(track, v, dt, n, m, &o, how, &mut exact_table)? {
                 Ok(g) => return Ok(g),
                 Err(leak) => leak,
             };
@@ -261,7 +263,9 @@ impl PeriodicGreen {
 
     /// [`Self::with_evaluation`] with `opts.aliases` folded, or `Err(leak)`
     /// (relative to the peak) when the leak before `t = 0` exceeds the tail
-    /// tolerance and the tail.
+    /// tolerance and the tail. `exact_table` keeps the exact band's table
+    /// (and its quadratures) from one folding to the next.
+    #[allow(clippy::too_many_arguments)]
     fn folded(
         track: &dyn Track,
         v: f64,
@@ -270,6 +274,7 @@ impl PeriodicGreen {
         m: usize,
         opts: &GreenOptions,
         how: HarmonicsEvaluation,
+        exact_table: &mut Option<(Option<HarmonicsTable>, usize)>,
     ) -> Result<Result<Self, f64>, Error> {
         let pt = track
             .periodic()
@@ -308,9 +313,14 @@ impl PeriodicGreen {
         // to one quadrature per frequency
         let tables = match how {
             HarmonicsEvaluation::Table => {
-                let (t, e) = band_tables(pt, v, m, w_u, w_top);
-                evals += e;
-                t
+                // the exact band's table of an earlier folding serves again
+                let (lo, e) = exact_table.get_or_insert_with(|| exact_band_table(pt, v, m, w_u));
+                evals += *e;
+                lo.as_ref().and_then(|lo| {
+                    let (hi, e) = high_band_table(pt, v, m, w_u, w_top);
+                    evals += e;
+                    hi.map(|hi| (lo, hi))
+                })
             }
             _ => None,
         };

@@ -89,56 +89,71 @@ pub(super) fn finest_geometric_grid(w_u: f64, w_top: f64) -> (f64, f64, usize) {
     (ln0, h, npts)
 }
 
-/// The tables of [`HarmonicsEvaluation::Table`]: the exact band `[0, w_u]`
-/// (linear in `W`, [`PERIODIC_TABLE_TOLERANCE`]) and the band above over
-/// the finest geometric grid (in `ln W`, [`PERIODIC_HIGH_TABLE_TOLERANCE`],
-/// [`PERIODIC_HIGH_TABLE_DEGREE`]), and the quadratures they took (also
-/// when they failed); `None` if either cannot be built (it does not
-/// converge within its budget: the caller evaluates one quadrature per
-/// frequency instead).
-#[allow(clippy::type_complexity)]
-pub(super) fn band_tables(
+/// The quadratures of the tables of [`HarmonicsEvaluation::Table`] at the
+/// frequencies `ws` (`W`, or `ln W` if `log`), counted into `evals`.
+fn table_samples(
+    pt: &dyn PeriodicTrack,
+    v: f64,
+    m: usize,
+    ws: &[f64],
+    log: bool,
+    evals: &mut usize,
+) -> Result<Vec<Vec<Complex64>>, Error> {
+    *evals += ws.len();
+    let w: Vec<f64> = if log {
+        ws.iter().map(|u| u.exp()).collect()
+    } else {
+        ws.to_vec()
+    };
+    evaluate_all(pt, &w, v, m, HarmonicsEvaluation::Grid)
+}
+
+/// The table of the exact band `[0, w_u]` of [`HarmonicsEvaluation::Table`]
+/// (linear in `W`, [`PERIODIC_TABLE_TOLERANCE`]; it does not depend on the
+/// aliases folded) and the quadratures it took (also when it failed);
+/// `None` if it does not converge within its budget (the caller evaluates
+/// one quadrature per frequency instead).
+pub(super) fn exact_band_table(
+    pt: &dyn PeriodicTrack,
+    v: f64,
+    m: usize,
+    w_u: f64,
+) -> (Option<HarmonicsTable>, usize) {
+    let mut evals = 0usize;
+    let lo = HarmonicsTable::new(
+        0.0,
+        w_u,
+        2 * m + 1,
+        &TableOptions::with_tolerance(PERIODIC_TABLE_TOLERANCE),
+        |ws| table_samples(pt, v, m, ws, false, &mut evals),
+    );
+    (lo.ok(), evals)
+}
+
+/// The table of the band above the exact band, `[w_u, w_top]` over the
+/// finest geometric grid (in `ln W`, [`PERIODIC_HIGH_TABLE_TOLERANCE`],
+/// [`PERIODIC_HIGH_TABLE_DEGREE`]), and the quadratures it took; `None`
+/// as [`exact_band_table`].
+pub(super) fn high_band_table(
     pt: &dyn PeriodicTrack,
     v: f64,
     m: usize,
     w_u: f64,
     w_top: f64,
-) -> (Option<(HarmonicsTable, HarmonicsTable)>, usize) {
-    let nh = 2 * m + 1;
+) -> (Option<HarmonicsTable>, usize) {
     let mut evals = 0usize;
-    let mut counted = |ws: &[f64], log: bool| {
-        evals += ws.len();
-        let w: Vec<f64> = if log {
-            ws.iter().map(|u| u.exp()).collect()
-        } else {
-            ws.to_vec()
-        };
-        evaluate_all(pt, &w, v, m, HarmonicsEvaluation::Grid)
-    };
-    let lo = HarmonicsTable::new(
-        0.0,
-        w_u,
-        nh,
-        &TableOptions::with_tolerance(PERIODIC_TABLE_TOLERANCE),
-        |ws| counted(ws, false),
-    );
     let (ln0, h, npts) = finest_geometric_grid(w_u, w_top);
-    let hi = lo.as_ref().ok().map(|_| {
-        HarmonicsTable::new(
-            ln0,
-            ln0 + (npts - 1) as f64 * h,
-            nh,
-            &TableOptions {
-                degree: PERIODIC_HIGH_TABLE_DEGREE,
-                ..TableOptions::with_tolerance(PERIODIC_HIGH_TABLE_TOLERANCE)
-            },
-            |us| counted(us, true),
-        )
-    });
-    match (lo, hi) {
-        (Ok(lo), Some(Ok(hi))) => (Some((lo, hi)), evals),
-        _ => (None, evals),
-    }
+    let hi = HarmonicsTable::new(
+        ln0,
+        ln0 + (npts - 1) as f64 * h,
+        2 * m + 1,
+        &TableOptions {
+            degree: PERIODIC_HIGH_TABLE_DEGREE,
+            ..TableOptions::with_tolerance(PERIODIC_HIGH_TABLE_TOLERANCE)
+        },
+        |us| table_samples(pt, v, m, us, true, &mut evals),
+    );
+    (hi.ok(), evals)
 }
 
 /// Check points of the geometric grid's interpolant: this many, spread
