@@ -349,3 +349,44 @@ fn sidebands_at_a_support_passing_harmonic_are_the_limit() {
         }
     }
 }
+
+/// Largest difference of `g_0`'s weights with the adaptive folding from a
+/// fixed 12-alias reference on `ballasted-discrete`, relative to the
+/// largest weight: twice the periodic tail tolerance (1e-6 of the peak)
+/// that bounds the leak before `t = 0`, because the ringing the truncation
+/// leaves is larger just after `t = 0` than just before (measured 1.39e-6
+/// after against a leak of 7.8e-7 before, 3 aliases).
+const PERIODIC_FOLDING_VS_REFERENCE: f64 = 2e-6;
+
+/// On a Timoshenko rail with Kelvin-Voigt damping one alias leaves a leak
+/// before `t = 0` above the periodic tail tolerance: the kernels fold more
+/// (keeping the exact band's table), their window is set by the decay
+/// (before, it grew to 15.6 s at 84 m/s), and they agree with a fixed
+/// 12-alias reference within [`PERIODIC_FOLDING_VS_REFERENCE`].
+#[test]
+fn periodic_folding_adapts_on_a_timoshenko_rail() {
+    let cfg = Config::preset("ballasted-discrete").unwrap();
+    let track = cfg.track.track().unwrap();
+    let (v, dt, n, m) = (84.0, 7.44e-6, 1 << 15, 2);
+    let auto = PeriodicGreen::new(track.as_ref(), v, dt, n, m, &GreenOptions::default()).unwrap();
+    let fixed = GreenOptions {
+        aliases: 12,
+        max_aliases: 12,
+        ..GreenOptions::default()
+    };
+    let reference = PeriodicGreen::new(track.as_ref(), v, dt, n, m, &fixed).unwrap();
+    let d = auto.diagnostics();
+    assert!(d.aliases > 1 && d.window_s < 1.0, "{d:?}");
+    let (a, r) = (auto.weights(0), reference.weights(0));
+    let peak = r.iter().fold(0.0f64, |x, w| x.max(w.norm()));
+    let diff = a
+        .iter()
+        .zip(r.iter())
+        .fold(0.0f64, |x, (p, q)| x.max((p - q).norm()))
+        / peak;
+    eprintln!(
+        "aliases {} window {} s tail {:e}: {diff:e}",
+        d.aliases, d.window_s, d.tail_ratio
+    );
+    assert!(diff < PERIODIC_FOLDING_VS_REFERENCE, "{diff:e}");
+}
