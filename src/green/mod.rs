@@ -27,10 +27,11 @@
 //!   `W_p = W + 2 pi p / dt` folded in), with `alpha_B` evaluated exactly on
 //!   the uniform frequency grid up to [`GreenOptions::exact_up_to_hz`] and
 //!   interpolated above it from exact values on a geometric grid (it is a
-//!   smooth power law there). The FFT period is doubled until the kernel has
-//!   decayed in the first quarter of its second half; the aliases folded
-//!   grow until the ringing their truncation leaves before `t = 0` (the last
-//!   quarter) is as small ([`GreenOptions::aliases`]).
+//!   smooth power law there). The weights are kept over the first three
+//!   quarters of the FFT period, which grows until the kernel has decayed
+//!   in the last eighth of them; the aliases folded grow until the ringing
+//!   their truncation leaves before `t = 0` (the period's last quarter) is
+//!   as small ([`GreenOptions::aliases`]).
 
 pub mod periodic;
 mod spectrum;
@@ -47,7 +48,8 @@ use crate::wheelset::WheelsetModes;
 pub use periodic::{PeriodicDiagnostics, PeriodicGreen};
 use rayon::prelude::*;
 use spectrum::{
-    exact_band, next_aliases, strided, GeoGrid, ALIAS_NODES, ALIAS_STRIDE, BAND_BLOCK, MAIN_STRIDE,
+    exact_band, kept_len, leak_range, next_aliases, strided, tail_range, GeoGrid, ALIAS_NODES,
+    ALIAS_STRIDE, BAND_BLOCK, MAIN_NODE_SPACING,
 };
 pub use spectrum::{BAND_NODE_REACH, BAND_TOLERANCE};
 
@@ -136,26 +138,28 @@ pub fn wheel_weights(modes: &WheelsetModes, dt: f64, n: usize) -> Vec<f64> {
 
 /// The FFT length to try after `len` failed the tail check: the decay of
 /// the kernel part `out` from its largest value over `[L/4, L/2)` to its
-/// largest over the tail `[L/2, L)` (`L = len`), read as an exponential
-/// decay (the latest one seen: the track kernel's decay slows with time),
-/// predicts the smallest `len 2^j` whose second half falls below the tail
-/// tolerance relative to `wmax`; at least twice `len`, at most the length
+/// largest over `[L/2, 3L/4)` (`L = len`), read as an exponential decay
+/// (the latest one seen: the track kernel's decay slows with time),
+/// predicts the smallest `len 2^j` whose tail (from `5/8` of it, see
+/// `spectrum::tail_range`) falls below the tail tolerance relative to
+/// `wmax`; at least twice `len`, at most the length
 /// whose first half holds twice the run's `n` steps (enough by itself) and
 /// [`GreenOptions::max_fft_len`]. A prediction that falls short is caught by
 /// the check on the next length: this only skips lengths that would fail.
 fn next_fft_len(out: &[f64], wmax: f64, len: usize, n: usize, opts: &GreenOptions) -> usize {
     let peak = |r: std::ops::Range<usize>| out[r].iter().map(|x| x.abs()).fold(0.0, f64::max);
-    let (m_b, tail) = (peak(len / 4..len / 2), peak(len / 2..len));
+    let (m_b, tail) = (peak(len / 4..len / 2), peak(len / 2..kept_len(len)));
     let cap = (4 * n)
         .next_power_of_two()
         .min(opts.max_fft_len)
         .max(2 * len);
     let mut next = 2 * len;
     if tail > 0.0 && m_b > tail && wmax > 0.0 {
-        // |g(t)| ~ tail rho^((t - L/2) / (L/4)); the tail of length L' starts at L'/2
+        // |g(t)| ~ tail rho^((t - L/2) / (L/4)); the tail of length L'
+        // starts at 5 L' / 8
         let rho = tail / m_b;
         while next < cap {
-            let quarters = (next / 2 - len / 2) as f64 / (len / 4) as f64;
+            let quarters = (tail_range(next).start - len / 2) as f64 / (len / 4) as f64;
             if tail * rho.powf(quarters) <= opts.tail_tolerance * wmax {
                 break;
             }
@@ -230,8 +234,10 @@ pub struct GreenOptions {
     pub max_aliases: usize,
     /// Initial FFT period, s.
     pub initial_window_s: f64,
-    /// The kernel's largest value in the second half of the FFT period must
-    /// be below this fraction of its largest value.
+    /// The kernel's largest value in the last eighth of the weights kept
+    /// (`[5 T / 8, 3 T / 4)` of the FFT period `T`) and in the period's
+    /// last quarter (the leak before `t = 0`) must be below this fraction
+    /// of its largest value.
     pub tail_tolerance: f64,
     /// Largest FFT size.
     pub max_fft_len: usize,
@@ -260,7 +266,8 @@ impl Default for GreenOptions {
 pub struct GreenDiagnostics {
     /// FFT period finally used, s.
     pub window_s: f64,
-    /// Largest |w| in the second half of the period relative to max |w|.
+    /// Largest |w| over the tail and the leak (`[5 T / 8, T)` of the period
+    /// `T`) relative to max |w|.
     pub tail_ratio: f64,
     /// Aliases `p = 1..=aliases` folded into the spectrum.
     pub aliases: usize,
@@ -474,7 +481,8 @@ impl TrackGreen {
                 // |W_p| >= pi / dt where alpha_B is a smooth power law, so their
                 // sum A(k) (the sin^2 factored out) is interpolated from every
                 // ALIAS_STRIDE-th bin; so is the main term above the exact band
-                // (every MAIN_STRIDE-th bin); both interpolants are checked.
+                // (nodes MAIN_NODE_SPACING W apart); both interpolants are
+                // checked.
                 let scale = |w: f64, with_hat: bool| {
                     if with_hat {
                         let x = 0.5 * w * dt;
@@ -505,22 +513,25 @@ impl TrackGreen {
                         strided(0, half, alias_stride, &|k| alias_sum(k, with_hat))
                             .unwrap_or_else(|| (0..=half).map(|k| alias_sum(k, with_hat)).collect())
                     };
-                    // the main term octave by octave, the stride doubling with the
-                    // frequency (its relative variation per bin halves)
+                    // the main term octave by octave, the stride growing with
+                    // the frequency (its relative variation per bin falls)
                     let main_part = || {
                         let mut main = Vec::with_capacity((half + 1).saturating_sub(k_s));
-                        let (mut k0, mut stride) = (k_s, MAIN_STRIDE);
+                        let mut k0 = k_s;
                         while k0 <= half {
                             let mut k1 = (2 * k0 - 1).min(half);
                             if half - k1 < k0 {
                                 k1 = half; // a short last octave joins this one
                             }
-                            match strided(k0, k1, stride, &|k| main_term(k, with_hat)) {
+                            let stride = (MAIN_NODE_SPACING * k0 as f64) as usize;
+                            let nodes = (stride > 1)
+                                .then(|| strided(k0, k1, stride, &|k| main_term(k, with_hat)))
+                                .flatten();
+                            match nodes {
                                 Some(v) => main.extend(v),
                                 None => main.extend((k0..=k1).map(|k| main_term(k, with_hat))),
                             }
                             k0 = k1 + 1;
-                            stride *= 2;
                         }
                         main
                     };
@@ -576,15 +587,13 @@ impl TrackGreen {
                     .zip(&out_s)
                     .map(|(a, b)| (a + b).abs())
                     .fold(0.0, f64::max);
-                // the second half of the period: its first quarter holds the
-                // kernel's tail, its last quarter (the times just before 0)
-                // what truncating the alias series leaves (it rings at the
-                // Nyquist frequency on both sides of t = 0 and does not shrink
-                // with the period)
+                // the last eighth of the kept weights holds the kernel's
+                // tail, the period's last quarter (the times just before 0)
+                // what truncating the alias series leaves
                 let peak = |r: std::ops::Range<usize>| {
                     out_s[r].iter().map(|x| x.abs()).fold(0.0, f64::max)
                 };
-                let (tail, leak) = (peak(half..half + half / 2), peak(half + half / 2..fft_len));
+                let (tail, leak) = (peak(tail_range(fft_len)), peak(leak_range(fft_len)));
                 let tail_ratio = if wmax > 0.0 {
                     tail.max(leak) / wmax
                 } else {
@@ -622,7 +631,7 @@ impl TrackGreen {
                     }
                     .into());
                 }
-                let used = n.min(half);
+                let used = n.min(kept_len(fft_len));
                 for (wm, b) in weights.iter_mut().zip(&out_s).take(used) {
                     *wm += b;
                 }

@@ -29,8 +29,8 @@
 //! pinned-pinned resonances of the harmonics need a finer grid than the
 //! continuous track's power law), with the aliases `W + 2 pi q / dt` folded
 //! in; one evaluation at `W >= 0` gives every harmonic at `+W` and `-W`.
-//! The FFT period doubles until every kernel has decayed in its second
-//! half.
+//! The weights are kept over the first three quarters of the FFT period,
+//! which doubles until every kernel has decayed in the last eighth of them.
 
 use std::borrow::Cow;
 use std::f64::consts::PI;
@@ -42,7 +42,7 @@ use rustfft::FftPlanner;
 
 mod tables;
 
-use super::spectrum::next_aliases;
+use super::spectrum::{kept_len, leak_range, next_aliases, tail_range};
 use super::{sinc2, GreenOptions};
 use crate::error::{Error, NumericalError};
 use crate::track::discrete::table::HarmonicsTable;
@@ -98,7 +98,9 @@ fn cubic_ln_basis(n: usize, ln0: f64, h: f64, w: f64) -> (usize, [f64; 4]) {
 pub const PERIODIC_INTERPOLATION_TOLERANCE: f64 = 1e-5;
 
 /// The kernels must have decayed to this fraction of the largest weight
-/// in the second half of the FFT period. The harmonics come from an
+/// in the last eighth of the weights kept (the first three quarters of the
+/// FFT period, as on the continuous track) and in the period's last
+/// quarter (the leak before `t = 0`). The harmonics come from an
 /// adaptive quadrature whose error (about 1e-7 of `alpha_0`) varies from
 /// one frequency to the next and leaves a floor of 1e-9..5e-8 in the
 /// weights (measured on `slab-discrete`), so the continuous track's 1e-8
@@ -125,7 +127,8 @@ const EXACT_PP_FACTOR: f64 = 2.0;
 pub struct PeriodicDiagnostics {
     /// FFT period finally used, s.
     pub window_s: f64,
-    /// Largest |w^p| in the second half of the period relative to max |w^0|.
+    /// Largest |w^p| over the tail and the leak (`[5 T / 8, T)` of the
+    /// period `T`) relative to max |w^0|.
     pub tail_ratio: f64,
     /// Aliases `q = 1..=aliases` (each sign) folded into the spectra.
     pub aliases: usize,
@@ -512,15 +515,15 @@ impl PeriodicGreen {
                 .zip(&kernels[0])
                 .map(|(a, b)| (a + b.re).abs())
                 .fold(0.0, f64::max);
-            // the tail (first quarter of the second half) and the leak of
-            // the truncated alias series before t = 0 (its last quarter)
+            // the tail (the last eighth of the weights kept) and the leak of
+            // the truncated alias series before t = 0 (the last quarter)
             let peak = |r: std::ops::Range<usize>| {
                 kernels
                     .iter()
                     .map(|k| k[r.clone()].iter().map(|x| x.norm()).fold(0.0, f64::max))
                     .fold(0.0, f64::max)
             };
-            let (tail, leak) = (peak(half..half + half / 2), peak(half + half / 2..fft_len));
+            let (tail, leak) = (peak(tail_range(fft_len)), peak(leak_range(fft_len)));
             let tol = PERIODIC_TAIL_TOLERANCE.max(opts.tail_tolerance);
             if leak > tol * wmax && leak > tail {
                 return Ok(Err(leak / wmax));
@@ -545,7 +548,7 @@ impl PeriodicGreen {
                 }
                 .into());
             }
-            let used = n.min(half);
+            let used = n.min(kept_len(fft_len));
             // the mass |w^0| of g_0 (with its analytic start) that the
             // dropped tails of g_p are measured against
             let mass0: f64 = analytic
@@ -557,7 +560,7 @@ impl PeriodicGreen {
             let mut upper = Vec::with_capacity(m + 1);
             let mut supports = Vec::with_capacity(m + 1);
             for (p, k) in kernels.iter_mut().enumerate() {
-                // g_0 whole (over the period's first half); g_p, p >= 1,
+                // g_0 whole (over the weights kept); g_p, p >= 1,
                 // without the longest tail whose summed |w^p| is at most the
                 // tail tolerance of the summed |w^0|: the higher harmonics
                 // ring out much earlier than g_0
@@ -648,7 +651,8 @@ impl PeriodicGreen {
     }
 
     /// The weights of `g_p` (`p` in `-M..=M`) vanish from this index on
-    /// (steps): `g_0` is kept over the first half of the FFT period, each
+    /// (steps): `g_0` is kept over the first three quarters of the FFT
+    /// period, each
     /// `g_p`, `p != 0`, without the longest tail whose summed `|w^p_k|` is
     /// at most [`HARMONIC_TAIL_TOLERANCE`] of the summed `|w^0_k|`.
     pub fn support(&self, p: i64) -> usize {

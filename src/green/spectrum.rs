@@ -16,16 +16,23 @@ pub(super) const ALIAS_STRIDE: usize = 16;
 /// `half / ALIAS_NODES` (at least [`ALIAS_STRIDE`]); the cubic's error is
 /// then about `(1 / ALIAS_NODES)^4`, far below [`STRIDE_TOLERANCE`].
 pub(super) const ALIAS_NODES: usize = 2048;
-/// Bins between the nodes of the interpolant of the main term in the first
-/// octave above the exact band (a power law varying on the scale of its
-/// frequency, at least `exact_up_to_hz`); the stride doubles with each
-/// octave, which keeps the cubic's relative error the same.
-pub(super) const MAIN_STRIDE: usize = 4;
+/// Spacing of the nodes of the interpolant of the main term above the
+/// exact band, relative to the frequency (a power law varying on the scale
+/// of its frequency): the stride of an octave from bin `k0` is
+/// `floor(MAIN_NODE_SPACING k0)` bins (every bin below 2), so it doubles
+/// with each octave and the cubic's relative error is the same on any
+/// grid: at most 3.1e-10 at the checks on the reference case (about
+/// `85 r^4` for the spacing `r`: the main term is the geometric grid's
+/// piecewise cubic, not a bare power law; 1.6e-9 at `r = 2e-3`), a third
+/// of [`STRIDE_TOLERANCE`]. (A fixed stride of 4 bins missed the check on
+/// the coarser grid of a first window, 4 Hz bins at 3 kHz, and then every
+/// bin was evaluated.)
+pub(super) const MAIN_NODE_SPACING: f64 = 1.4e-3;
 /// A strided interpolant must reproduce its function at the check bins to
 /// this (relative), else every bin is evaluated: well below the error of
 /// the high-frequency interpolant it samples ([`INTERPOLATION_TOLERANCE`],
 /// measured ~1e-9), so the stride adds no error of its own (the cubic's
-/// error is about `5 (MAIN_STRIDE dw / W)^4`, 2e-11 at 3 kHz on a 1 Hz grid).
+/// error is about `5 (stride dw / W)^4`, see [`MAIN_NODE_SPACING`]).
 pub(super) const STRIDE_TOLERANCE: f64 = 1e-9;
 /// Check bins of a strided interpolant (spread over its range).
 pub(super) const STRIDE_CHECKS: usize = 24;
@@ -311,6 +318,31 @@ impl GeoGrid {
         let y = self.y[i0] * l0 + self.y[i0 + 1] * l1 + self.y[i0 + 2] * l2 + self.y[i0 + 3] * l3;
         start.unscale_remainder(y, w)
     }
+}
+
+/// The samples of an FFT period of `len` that hold the kernel's weights:
+/// its first three quarters. What lies beyond them (dropped) is bounded by
+/// the tail check over [`tail_range`]; the wrapped-around kernel
+/// `g(t + T)` they also hold is smaller still, and the ringing the
+/// truncated alias series leaves at negative times is checked over
+/// [`leak_range`].
+pub(super) fn kept_len(len: usize) -> usize {
+    3 * len / 4
+}
+
+/// The samples over which the kernel's tail is measured: the last eighth of
+/// the kept part, `[5 T / 8, 3 T / 4)` (the kernel decays, so its largest
+/// value there bounds what is dropped beyond `3 T / 4`).
+pub(super) fn tail_range(len: usize) -> std::ops::Range<usize> {
+    5 * len / 8..kept_len(len)
+}
+
+/// The samples over which the leak of the truncated alias series is
+/// measured: the period's last quarter, the times `[-T / 4, 0)` (it rings
+/// at the Nyquist frequency on both sides of `t = 0` and does not shrink
+/// with the period).
+pub(super) fn leak_range(len: usize) -> std::ops::Range<usize> {
+    kept_len(len)..len
 }
 
 /// A further folding of aliases must shrink the leak before `t = 0` at
