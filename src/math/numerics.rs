@@ -329,6 +329,14 @@ pub fn expm4(a: &Mat4) -> Mat4 {
     r
 }
 
+/// `|z|` as `sqrt(re^2 + im^2)`, without `hypot`'s guard against overflow
+/// and underflow (several times faster; for magnitudes between about
+/// `1e-150` and `1e150`, where the two agree to an ulp).
+#[inline]
+pub fn cabs(z: Complex64) -> f64 {
+    z.norm_sqr().sqrt()
+}
+
 /// Principal square root by the real formula (no polar form; the branch
 /// of [`Complex64::sqrt`], the cut on the negative real axis following the
 /// sign of the imaginary part). For magnitudes far below overflow

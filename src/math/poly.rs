@@ -10,6 +10,7 @@
 use num_complex::Complex64;
 
 use crate::error::NumericalError;
+use crate::math::numerics::cabs;
 
 /// Backward-error bound accepted for a root: `|p(z)|` relative to
 /// `sum |c_j| |z|^j` (a few hundred ulps for degree 8).
@@ -53,7 +54,7 @@ pub fn eval_scale(p: &[Complex64], z: Complex64) -> f64 {
 /// point).
 #[inline]
 fn eval_scale_with(abs_p: &[f64], z: Complex64) -> f64 {
-    let r = z.norm();
+    let r = cabs(z);
     let mut acc = 0.0;
     for c in abs_p.iter().rev() {
         acc = acc * r + c;
@@ -96,7 +97,7 @@ fn residual_of(value: Complex64, scale: f64) -> f64 {
     if scale == 0.0 {
         0.0
     } else {
-        value.norm() / scale
+        cabs(value) / scale
     }
 }
 
@@ -234,8 +235,10 @@ pub fn roots_continued(p: &[Complex64], guess: &mut Vec<Complex64>) -> Result<()
                 break;
             }
             guess[i] = zi - step;
-            max_rel = max_rel.max(step.norm() / zi.norm().max(f64::MIN_POSITIVE));
+            max_rel = max_rel.max(step.norm_sqr() / zi.norm_sqr().max(f64::MIN_POSITIVE));
         }
+        // (compared squared above: no hypot in the loop)
+        let max_rel = max_rel.sqrt();
         // converged, or stalled at the rounding level of ill-conditioned
         // roots (a close pair of large wavenumbers stalls near 1e-13)
         if max_rel <= 1e-14 || (max_rel <= STALL_REL && max_rel > 0.5 * last_rel) {
@@ -256,10 +259,11 @@ pub fn roots_continued(p: &[Complex64], guess: &mut Vec<Complex64>) -> Result<()
 
 /// No two roots coincide (relative separation above 1e-10).
 fn distinct(z: &[Complex64]) -> bool {
-    let abs_z: Vec<f64> = z.iter().map(|x| x.norm()).collect();
+    // squared magnitudes (no hypot): |z_i - z_j|^2 <= 1e-20 max |z|^2
+    let abs2_z: Vec<f64> = z.iter().map(|x| x.norm_sqr()).collect();
     for i in 0..z.len() {
         for j in (i + 1)..z.len() {
-            if (z[i] - z[j]).norm() <= 1e-10 * abs_z[i].max(abs_z[j]) {
+            if (z[i] - z[j]).norm_sqr() <= 1e-20 * abs2_z[i].max(abs2_z[j]) {
                 return false;
             }
         }

@@ -63,9 +63,10 @@ impl EulerBernoulliStart {
 
 impl ShortTimeStart for EulerBernoulliStart {
     fn receptance(&self, w: f64) -> Complex64 {
-        // (gamma + i w)^(-3/2) without powf: z^-1.5 = 1/(z sqrt z)
+        // (gamma + i w)^(-3/2) without powf: z^-1.5 = 1/(z sqrt z), the
+        // real-formula root (Re z = gamma > 0: away from the cut)
         let z = Complex64::new(self.gamma, w);
-        self.c_a / (z * z.sqrt())
+        self.c_a / (z * csqrt(z))
     }
 
     fn green(&self, t: f64) -> f64 {
@@ -128,12 +129,12 @@ impl ShortTimeStart for EulerBernoulliStart {
     /// `s = (gamma + i W)^(5/2)`, as `z^2 sqrt(z)`.
     fn scale_remainder(&self, b: Complex64, w: f64) -> Complex64 {
         let z = Complex64::new(self.gamma, w);
-        b * z * z * z.sqrt()
+        b * z * z * csqrt(z)
     }
 
     fn unscale_remainder(&self, y: Complex64, w: f64) -> Complex64 {
         let z = Complex64::new(self.gamma, w);
-        y / (z * z * z.sqrt())
+        y / (z * z * csqrt(z))
     }
 
     fn decay_rate(&self) -> f64 {

@@ -121,7 +121,8 @@ impl<T: RationalTrack + ?Sized> MovingResponse for ResidueReceptance<'_, T> {
         let mut upper = 0;
         let mut removable = 0;
         for &z in &self.roots {
-            if z.im.abs() <= 1e-13 * z.norm() {
+            // |Im z| <= 1e-13 |z|, compared squared (no hypot per root)
+            if z.im * z.im <= 1e-26 * z.norm_sqr() {
                 // a real root that the numerator shares (a wave that does not
                 // move the rail at the load, e.g. the rotation of a
                 // Timoshenko rail at k = 0 and its cut-on frequency) is a
