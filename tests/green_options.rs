@@ -135,3 +135,56 @@ fn adaptive_alias_folding_converges_on_a_timoshenko_rail() {
         d.aliases, d.window_s
     );
 }
+
+/// Largest weight difference of the kernel from the decay-sized first
+/// window against the one found after the 0.125 s trial window, relative
+/// to the largest weight: both end on the same period, and their exact
+/// bands differ by their interpolation decisions (within `BAND_TOLERANCE`,
+/// 1e-9 of `|alpha_r|`; 2.9e-13 measured at 84 m/s).
+const DECAY_WINDOW_VS_TRIAL: f64 = 1e-9;
+
+/// The first window sized by the track's slowest free decay
+/// (`GreenOptions::decay_window`) skips the trial window on the slab track
+/// at 84 m/s and gives the same kernel; on the ballasted track it is
+/// shorter than the 0.125 s start and changes nothing.
+#[test]
+fn decay_sized_first_window_gives_the_trial_windows_kernel() {
+    use wheelrail::track::Track;
+    let slab = TrackParams::default().model().unwrap();
+    let rate = slab.free_decay_rate_per_s().unwrap();
+    let (dt, n) = (7.44e-6, 1 << 16);
+    let green = |track: &dyn Track, decay_window: bool| {
+        let opts = GreenOptions {
+            decay_window,
+            ..GreenOptions::default()
+        };
+        TrackGreen::new(track, 84.0, dt, n, &opts).unwrap()
+    };
+    let (hint, trial) = (green(&slab, true), green(&slab, false));
+    let (dh, dtr) = (hint.diagnostics(), trial.diagnostics());
+    assert_eq!(dh.window_s, dtr.window_s, "{dh:?} vs {dtr:?}");
+    assert!(
+        dh.receptance_evaluations < dtr.receptance_evaluations,
+        "{dh:?} vs {dtr:?}"
+    );
+    assert!(dh.tail_ratio <= GreenOptions::default().tail_tolerance);
+    let peak = trial.weights().iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let d = hint
+        .weights()
+        .iter()
+        .zip(trial.weights())
+        .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()))
+        / peak;
+    assert!(d <= DECAY_WINDOW_VS_TRIAL, "{d:e}");
+    eprintln!(
+        "slowest free decay {rate:.2} 1/s, window {} s, evaluations {} vs {}: {d:e}",
+        dh.window_s, dh.receptance_evaluations, dtr.receptance_evaluations
+    );
+    let cfg = wheelrail::config::Config::preset("ballasted").unwrap();
+    let ballasted = cfg.track.track().unwrap();
+    let (bh, bt) = (
+        green(ballasted.as_ref(), true),
+        green(ballasted.as_ref(), false),
+    );
+    assert_eq!(bh.weights(), bt.weights());
+}

@@ -29,7 +29,8 @@
 //!   interpolated above it from exact values on a geometric grid (it is a
 //!   smooth power law there). The weights are kept over the first three
 //!   quarters of the FFT period, which grows until the kernel has decayed
-//!   in the last eighth of them; the aliases folded grow until the ringing
+//!   in the last eighth of them (the first period sized by the track's
+//!   slowest free decay, [`Track::free_decay_rate_per_s`]); the aliases folded grow until the ringing
 //!   their truncation leaves before `t = 0` (the period's last quarter) is
 //!   as small ([`GreenOptions::aliases`]).
 
@@ -49,8 +50,8 @@ use crate::wheelset::WheelsetModes;
 pub use periodic::{PeriodicDiagnostics, PeriodicGreen};
 use rayon::prelude::*;
 use spectrum::{
-    exact_band, kept_len, leak_range, next_aliases, strided, tail_range, GeoGrid, ALIAS_NODES,
-    ALIAS_STRIDE, BAND_BLOCK, MAIN_NODE_SPACING,
+    decay_window_len, exact_band, kept_len, leak_range, next_aliases, strided, tail_range, GeoGrid,
+    ALIAS_NODES, ALIAS_STRIDE, BAND_BLOCK, MAIN_NODE_SPACING,
 };
 pub use spectrum::{BAND_NODE_REACH, BAND_TOLERANCE};
 pub use wheel::{wheel_response, wheel_weights};
@@ -125,8 +126,15 @@ pub struct GreenOptions {
     pub aliases: usize,
     /// Most aliases folded (`aliases` fixes the folding).
     pub max_aliases: usize,
-    /// Initial FFT period, s.
+    /// Initial FFT period, s (at least; see `decay_window`).
     pub initial_window_s: f64,
+    /// Start instead from the longest FFT period (a power of two of steps)
+    /// whose tail begins before the track's slowest free vibration
+    /// ([`Track::free_decay_rate_per_s`]) has decayed to `tail_tolerance`,
+    /// if that is longer: a first window that usually passes the tail
+    /// check, instead of a trial that only measures the decay (the check
+    /// still decides).
+    pub decay_window: bool,
     /// The kernel's largest value in the last eighth of the weights kept
     /// (`[5 T / 8, 3 T / 4)` of the FFT period `T`) and in the period's
     /// last quarter (the leak before `t = 0`) must be below this fraction
@@ -147,6 +155,7 @@ impl Default for GreenOptions {
             aliases: 1,
             max_aliases: 64,
             initial_window_s: 0.125,
+            decay_window: true,
             tail_tolerance: 1e-8,
             max_fft_len: 1 << 23,
             point_values: false,
@@ -211,9 +220,13 @@ impl TrackGreen {
         opts: &GreenOptions,
     ) -> Result<Self, Error> {
         let start = track.short_time_start();
-        let fft_len = ((opts.initial_window_s / dt).ceil() as usize)
+        let mut fft_len = ((opts.initial_window_s / dt).ceil() as usize)
             .next_power_of_two()
             .max(4096);
+        if let Some(rate) = track.free_decay_rate_per_s().filter(|_| opts.decay_window) {
+            let len = decay_window_len(rate, opts.tail_tolerance, dt);
+            fft_len = fft_len.max(len.min(opts.max_fft_len));
+        }
         // The analytic part's weights depend on no receptance value: on a
         // thread of their own while this one evaluates the receptance (the
         // same weights as in sequence; each window's inverse FFT is planned

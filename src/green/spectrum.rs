@@ -345,6 +345,24 @@ pub(super) fn leak_range(len: usize) -> std::ops::Range<usize> {
     kept_len(len)..len
 }
 
+/// The longest FFT length (a power of two, at least 1) whose tail
+/// ([`tail_range`], from `5/8` of the period) begins no later than the time
+/// in which a free vibration decaying at `rate` (1/s, > 0) falls to `tol`
+/// (relative) of its start, at the step `dt` (s). Rounded down: the kernel
+/// decays faster than that vibration alone (its dispersion adds an
+/// algebraic decay), so this length is rarely longer than what the tail
+/// check accepts.
+pub(super) fn decay_window_len(rate: f64, tol: f64, dt: f64) -> usize {
+    let t = (1.0 / tol).ln() / rate * 8.0 / 5.0;
+    let steps = t / dt;
+    if !(steps >= 2.0) {
+        return 1;
+    }
+    // the largest power of two <= steps (below usize's top bit)
+    let steps = steps.min((usize::MAX / 2) as f64) as usize;
+    1usize << (usize::BITS - 1 - steps.leading_zeros())
+}
+
 /// A further folding of aliases must shrink the leak before `t = 0` at
 /// least this much, else the leak is not the truncation of the alias
 /// series and the folding stops (the truncation error falls like `p^-3`

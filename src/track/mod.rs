@@ -92,6 +92,16 @@ pub trait Track: Send + Sync + std::fmt::Debug {
         self.cut_on_frequencies_hz().last().copied().unwrap_or(0.0)
     }
 
+    /// The slowest decay rate, 1/s, of the track's free vibration at zero
+    /// wavenumber (its cut-on modes with their damping): `min -Re lambda`
+    /// over the roots of the characteristic polynomial of `e^{lambda t}`.
+    /// `None` if the model does not give it. A moving load's kernel decays
+    /// at least about this fast (dispersion adds its own algebraic decay),
+    /// so it sizes the first FFT window of the track Green's function.
+    fn free_decay_rate_per_s(&self) -> Option<f64> {
+        None
+    }
+
     /// The plan object of `alpha_r(Omega, V)` at velocity `v` (m/s).
     ///
     /// # Errors

@@ -523,6 +523,41 @@ impl Track for SlabTrack {
         super::residues::decay_rate_db_per_m(self, w)
     }
 
+    /// At `k = 0` the rail and the slab (or sleeper) translations, a
+    /// two-degree-of-freedom system: `(m_1 l^2 + c_1 l + k_1)(m_2 l^2 +
+    /// (c_1 + c_2) l + k_1 + k_2) = (c_1 l + k_1)^2` (the bending stiffness,
+    /// the rail's Kelvin-Voigt damping and a Timoshenko rail's rotation,
+    /// which does not move the rail, do not enter). `None` if its roots
+    /// cannot be found or one of them does not decay.
+    fn free_decay_rate_per_s(&self) -> Option<f64> {
+        let p = &self.p;
+        let (m1, c1, k1) = (
+            p.rail_mass_kg_per_m,
+            p.pad_damping_n_s_per_m2,
+            p.pad_stiffness_n_per_m2,
+        );
+        let (m2, c2, k2) = (
+            p.slab_mass_kg_per_m,
+            p.ground_damping_n_s_per_m2,
+            p.ground_stiffness_n_per_m2,
+        );
+        let (a, b) = ([k1, c1, m1], [k1 + k2, c1 + c2, m2]);
+        let mut q = [0.0; 5];
+        for i in 0..3 {
+            for j in 0..3 {
+                q[i + j] += a[i] * b[j];
+            }
+        }
+        // less (c_1 l + k_1)^2
+        q[0] -= k1 * k1;
+        q[1] -= 2.0 * c1 * k1;
+        q[2] -= c1 * c1;
+        let q: Vec<Complex64> = q.iter().map(|&x| Complex64::new(x, 0.0)).collect();
+        let roots = poly::roots(&q).ok()?;
+        let rate = roots.iter().map(|l| -l.re).fold(f64::INFINITY, f64::min);
+        (rate > 0.0 && rate.is_finite()).then_some(rate)
+    }
+
     /// The start of the rail beam with the pad damping on the rail:
     /// [`EulerBernoulliStart`] (lossless Euler-Bernoulli),
     /// [`EulerBernoulliKelvinVoigtStart`] (Kelvin-Voigt Euler-Bernoulli),
@@ -621,5 +656,78 @@ impl RationalTrack for SlabTrack {
         }
         num.clear();
         num.extend_from_slice(&d22);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The decay rate at the damping scale `eps` against `eps` times the
+    /// first-order modal rate `phi^T C phi / (2 phi^T M phi)` of the
+    /// undamped modes: the first neglected term is `O(eps)` relative.
+    const LIGHT_DAMPING_REL: f64 = 1e-5;
+
+    fn part_one() -> SlabTrackParams {
+        SlabTrackParams {
+            rail_mass_kg_per_m: 60.0,
+            rail_bending_stiffness_n_m2: 6.4e6,
+            pad_stiffness_n_per_m2: 1.4e8,
+            pad_damping_n_s_per_m2: 6.7e4,
+            slab_mass_kg_per_m: 900.0,
+            slab_bending_stiffness_n_m2: 6e7,
+            ground_stiffness_n_per_m2: 1.5e8,
+            ground_damping_n_s_per_m2: 1e5,
+        }
+    }
+
+    /// The slowest free decay of the two layers at `k = 0` tends to the
+    /// modal damping of the undamped modes as the damping vanishes (an
+    /// independent closed form: the 2 x 2 generalised eigenproblem and
+    /// first-order perturbation), on the slab and the sleeper (`EI_2 = 0`)
+    /// parameters.
+    #[test]
+    fn free_decay_rate_meets_the_light_damping_modal_limit() {
+        let eps = 1e-6;
+        for ei2 in [6e7, 0.0] {
+            let p = SlabTrackParams {
+                slab_bending_stiffness_n_m2: ei2,
+                ..part_one()
+            };
+            let light = SlabTrackParams {
+                pad_damping_n_s_per_m2: eps * p.pad_damping_n_s_per_m2,
+                ground_damping_n_s_per_m2: eps * p.ground_damping_n_s_per_m2,
+                ..p
+            };
+            let rate = SlabTrack::new(&light)
+                .unwrap()
+                .free_decay_rate_per_s()
+                .unwrap()
+                / eps;
+            let (m1, k1, c1) = (
+                p.rail_mass_kg_per_m,
+                p.pad_stiffness_n_per_m2,
+                p.pad_damping_n_s_per_m2,
+            );
+            let (m2, k2, c2) = (
+                p.slab_mass_kg_per_m,
+                p.ground_stiffness_n_per_m2,
+                p.ground_damping_n_s_per_m2,
+            );
+            // det(K - x M) = m1 m2 x^2 - (m1 (k1 + k2) + m2 k1) x + k1 k2
+            let (a, b, c) = (m1 * m2, -(m1 * (k1 + k2) + m2 * k1), k1 * k2);
+            let disc = (b * b - 4.0 * a * c).sqrt();
+            let modal = [(-b - disc) / (2.0 * a), (-b + disc) / (2.0 * a)].map(|x| {
+                // the first row: (k1 - m1 x) u1 - k1 u2 = 0
+                let (u1, u2) = (k1, k1 - m1 * x);
+                let ct = c1 * (u1 - u2) * (u1 - u2) + c2 * u2 * u2;
+                ct / (2.0 * (m1 * u1 * u1 + m2 * u2 * u2))
+            });
+            let expected = modal[0].min(modal[1]);
+            assert!(
+                ((rate - expected) / expected).abs() <= LIGHT_DAMPING_REL,
+                "EI_2 = {ei2}: {rate} vs {expected} 1/s"
+            );
+        }
     }
 }

@@ -85,6 +85,17 @@ impl Track for WinklerBeam {
         (self.k / self.m).sqrt() / (2.0 * std::f64::consts::PI)
     }
 
+    /// The beam on its foundation at `k = 0`, `m l^2 + c l + k = 0`:
+    /// `c / (2 m)` when underdamped, else the slower real root.
+    fn free_decay_rate_per_s(&self) -> Option<f64> {
+        let disc = self.c * self.c - 4.0 * self.m * self.k;
+        Some(if disc <= 0.0 {
+            self.c / (2.0 * self.m)
+        } else {
+            (self.c - disc.sqrt()) / (2.0 * self.m)
+        })
+    }
+
     fn moving_receptance(&self, v: f64) -> Result<Box<dyn MovingResponse + '_>, ParameterError> {
         Ok(Box::new(ResidueReceptance::new(self, v)?))
     }
@@ -131,6 +142,21 @@ impl RationalTrack for WinklerBeam {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The free decay rate's closed forms: `c / (2 m)` exactly when
+    /// underdamped, a root of `m l^2 + c l + k` (to rounding of its terms)
+    /// when overdamped.
+    #[test]
+    fn free_decay_rate_is_the_slower_root_of_the_foundation_oscillator() {
+        let (ei, m, k) = (6.4e6, 60.0, 1e8);
+        let under = WinklerBeam::new(ei, m, k, 5e4).unwrap();
+        assert_eq!(under.free_decay_rate_per_s(), Some(5e4 / (2.0 * m)));
+        let c = 1e6; // above the critical 2 sqrt(k m) = 1.5e5
+        let over = WinklerBeam::new(ei, m, k, c).unwrap();
+        let r = over.free_decay_rate_per_s().unwrap();
+        assert!((m * r * r - c * r + k).abs() <= 1e-9 * k, "{r}");
+        assert!(r < c / (2.0 * m), "{r}: the slower root");
+    }
 
     /// Companion-matrix roots against a closed-form fourth root: a few ulps
     /// of `|kappa|`, relative to the much smaller imaginary part.
