@@ -146,7 +146,8 @@ const DECAY_WINDOW_VS_TRIAL: f64 = 1e-9;
 /// The first window sized by the track's slowest free decay
 /// (`GreenOptions::decay_window`) skips the trial window on the slab track
 /// at 84 m/s and gives the same kernel; on the ballasted track it is
-/// shorter than the 0.125 s start and changes nothing.
+/// shorter than the 0.125 s start and changes nothing; on a lightly damped
+/// ground it is capped where the run needs no longer window.
 #[test]
 fn decay_sized_first_window_gives_the_trial_windows_kernel() {
     use wheelrail::track::Track;
@@ -187,4 +188,25 @@ fn decay_sized_first_window_gives_the_trial_windows_kernel() {
         green(ballasted.as_ref(), false),
     );
     assert_eq!(bh.weights(), bt.weights());
+    // a ground damped 100 times less decays over tens of seconds: the
+    // first window stops where a longer one adds nothing for the run (its
+    // first half twice the run), as the later windows do
+    let light = TrackParams {
+        ground_damping_n_s_per_m2: 1e3,
+        ..TrackParams::default()
+    }
+    .model()
+    .unwrap();
+    let n = 1 << 14;
+    let cap = 4.0 * n as f64 * dt * (1.0 + 1e-12);
+    let light_green = |decay_window: bool| {
+        let opts = GreenOptions {
+            decay_window,
+            ..GreenOptions::default()
+        };
+        TrackGreen::new(&light, 84.0, dt, n, &opts).unwrap()
+    };
+    let (lh, lt) = (light_green(true), light_green(false));
+    assert!(lh.diagnostics().window_s <= cap, "{:?}", lh.diagnostics());
+    assert_eq!(lh.diagnostics().window_s, lt.diagnostics().window_s);
 }

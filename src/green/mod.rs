@@ -224,8 +224,11 @@ impl TrackGreen {
             .next_power_of_two()
             .max(4096);
         if let Some(rate) = track.free_decay_rate_per_s().filter(|_| opts.decay_window) {
+            // no longer than a period whose first half holds twice the
+            // run's steps (enough by itself, as for the later lengths)
+            let cap = (4 * n).next_power_of_two().min(opts.max_fft_len);
             let len = decay_window_len(rate, opts.tail_tolerance, dt);
-            fft_len = fft_len.max(len.min(opts.max_fft_len));
+            fft_len = fft_len.max(len.min(cap));
         }
         // The analytic part's weights depend on no receptance value: on a
         // thread of their own while this one evaluates the receptance (the
