@@ -30,9 +30,9 @@
 //!   smooth power law there). The weights are kept over the first three
 //!   quarters of the FFT period, which grows until the kernel has decayed
 //!   in the last eighth of them (the first period sized by the track's
-//!   slowest free decay, [`Track::free_decay_rate_per_s`]); the aliases folded grow until the ringing
-//!   their truncation leaves before `t = 0` (the period's last quarter) is
-//!   as small ([`GreenOptions::aliases`]).
+//!   slowest free decay, [`Track::free_decay_rate_per_s`]); the aliases
+//!   folded grow until the ringing their truncation leaves before `t = 0`
+//!   (the period's last quarter) is as small ([`GreenOptions::aliases`]).
 
 pub mod periodic;
 mod spectrum;
