@@ -79,6 +79,24 @@ fn many_capacities_random_q() {
     println!("worst relative error (random q): {worst:e}");
 }
 
+/// A capacity just above `B r^k` gets a top radix of `r + 1` instead of a
+/// further level of blocks of `B r^k` (whose transforms of twice that
+/// length doubled the memory of a run just above 2^20 steps: 238 against
+/// 121 MB); the top level takes up to `2 r` blocks before the level is
+/// added. (The fast-vs-direct checks above cover these capacities.)
+#[test]
+fn top_level_takes_up_to_twice_the_radix() {
+    let g = vec![0.5; 40000];
+    let levels = |n| FastConvolutionPlan::new(&g, n).expect("plan").levels();
+    assert_eq!(levels(16384), vec![(32, 8), (256, 8), (2048, 8)]);
+    assert_eq!(levels(16385), vec![(32, 8), (256, 8), (2048, 9)]);
+    assert_eq!(levels(32768), vec![(32, 8), (256, 8), (2048, 16)]);
+    assert_eq!(
+        levels(32769),
+        vec![(32, 8), (256, 8), (2048, 8), (16384, 3)]
+    );
+}
+
 #[test]
 fn spikes_at_every_block_edge() {
     let mut worst: f64 = 0.0;

@@ -73,16 +73,25 @@ impl fmt::Debug for FastConvolutionPlan {
     }
 }
 
+/// The top level of [`level_shapes`] may take up to this many times the
+/// radix in blocks before a further level is added.
+const TOP_RADIX_FACTOR: usize = 2;
+
 /// The levels `(L_l, r_l)` of the hierarchy over `capacity` steps from the
 /// base block `base` (`<= capacity`) and the radix `radix >= 2`: `L_{l+1} =
-/// r L_l` while the parent block fits, the top level's radix covering the
-/// rest.
+/// r L_l` while the parent block fits and the rest needs more than
+/// `TOP_RADIX_FACTOR r` blocks, the top level's radix covering the rest
+/// (a capacity just above `base r^k` then gets a top radix of `r + 1`, not
+/// a further level of blocks of `base r^k`, whose transforms of twice that
+/// length doubled the memory of a run just above 2^20 steps).
 fn level_shapes(capacity: usize, base: usize, radix: usize) -> Vec<(usize, usize)> {
     let mut shapes = Vec::new();
     let mut block = base;
     while block < capacity {
         match block.checked_mul(radix) {
-            Some(parent) if parent < capacity => {
+            Some(parent)
+                if parent < capacity && capacity.div_ceil(block) > TOP_RADIX_FACTOR * radix =>
+            {
                 shapes.push((block, radix));
                 block = parent;
             }
