@@ -50,8 +50,8 @@ use crate::wheelset::WheelsetModes;
 pub use periodic::{PeriodicDiagnostics, PeriodicGreen};
 use rayon::prelude::*;
 use spectrum::{
-    decay_window_len, exact_band, kept_len, leak_range, next_aliases, strided, tail_range, GeoGrid,
-    ALIAS_NODES, ALIAS_STRIDE, BAND_BLOCK, MAIN_NODE_SPACING,
+    decay_window_len, exact_band, kept_len, leak_range, next_aliases, run_window_cap, strided,
+    tail_range, window_enough, GeoGrid, ALIAS_NODES, ALIAS_STRIDE, BAND_BLOCK, MAIN_NODE_SPACING,
 };
 pub use spectrum::{BAND_NODE_REACH, BAND_TOLERANCE};
 pub use wheel::{wheel_response, wheel_weights};
@@ -88,10 +88,7 @@ pub fn sinc2(x: f64) -> f64 {
 fn next_fft_len(out: &[f64], wmax: f64, len: usize, n: usize, opts: &GreenOptions) -> usize {
     let peak = |r: std::ops::Range<usize>| out[r].iter().map(|x| x.abs()).fold(0.0, f64::max);
     let (m_b, tail) = (peak(len / 4..len / 2), peak(len / 2..kept_len(len)));
-    let cap = (4 * n)
-        .next_power_of_two()
-        .min(opts.max_fft_len)
-        .max(2 * len);
+    let cap = run_window_cap(n, opts.max_fft_len).max(2 * len);
     let mut next = 2 * len;
     if tail > 0.0 && m_b > tail && wmax > 0.0 {
         // |g(t)| ~ tail rho^((t - L/2) / (L/4)); the tail of length L'
@@ -224,11 +221,9 @@ impl TrackGreen {
             .next_power_of_two()
             .max(4096);
         if let Some(rate) = track.free_decay_rate_per_s().filter(|_| opts.decay_window) {
-            // no longer than a period whose first half holds twice the
-            // run's steps (enough by itself, as for the later lengths)
-            let cap = (4 * n).next_power_of_two().min(opts.max_fft_len);
+            // no longer than the run can use, as for the later lengths
             let len = decay_window_len(rate, opts.tail_tolerance, dt);
-            fft_len = fft_len.max(len.min(cap));
+            fft_len = fft_len.max(len.min(run_window_cap(n, opts.max_fft_len)));
         }
         // The analytic part's weights depend on no receptance value: on a
         // thread of their own while this one evaluates the receptance (the
@@ -525,7 +520,7 @@ impl TrackGreen {
                         None => folding_done = true,
                     }
                 }
-                let enough = tail_ratio <= opts.tail_tolerance || half >= 2 * n;
+                let enough = window_enough(tail_ratio, opts.tail_tolerance, fft_len, n);
                 if !enough && fft_len < opts.max_fft_len {
                     fft_len = next_fft_len(&out_s, wmax, fft_len, n, opts);
                     continue 'window;

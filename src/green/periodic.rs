@@ -42,7 +42,7 @@ use rustfft::FftPlanner;
 
 mod tables;
 
-use super::spectrum::{kept_len, leak_range, next_aliases, tail_range};
+use super::spectrum::{kept_len, leak_range, next_aliases, tail_range, window_enough};
 use super::{sinc2, GreenOptions};
 use crate::error::{Error, NumericalError};
 use crate::track::discrete::table::HarmonicsTable;
@@ -533,7 +533,7 @@ impl PeriodicGreen {
             } else {
                 0.0
             };
-            let enough = tail_ratio <= tol || half >= 2 * n;
+            let enough = window_enough(tail_ratio, tol, fft_len, n);
             if !enough && fft_len < opts.max_fft_len {
                 fft_len *= 2;
                 continue;

@@ -345,6 +345,20 @@ pub(super) fn leak_range(len: usize) -> std::ops::Range<usize> {
     kept_len(len)..len
 }
 
+/// The longest FFT length a run of `n` steps can use: the period whose
+/// first half holds twice the run (enough by itself, see
+/// [`window_enough`]), at most `max_fft_len`.
+pub(super) fn run_window_cap(n: usize, max_fft_len: usize) -> usize {
+    (4 * n).next_power_of_two().min(max_fft_len)
+}
+
+/// Whether an FFT period of `len` samples is long enough for a run of `n`
+/// steps: the kernel's tail and leak within `tol` of its peak
+/// (`tail_ratio`), or the period's first half holding twice the run.
+pub(super) fn window_enough(tail_ratio: f64, tol: f64, len: usize, n: usize) -> bool {
+    tail_ratio <= tol || len / 2 >= 2 * n
+}
+
 /// The longest FFT length (a power of two, at least 1) whose tail
 /// ([`tail_range`], from `5/8` of the period) begins no later than the time
 /// in which a free vibration decaying at `rate` (1/s, > 0) falls to `tol`

@@ -15,6 +15,7 @@
 use num_complex::Complex64;
 
 use crate::error::NumericalError;
+use crate::math::numerics::cabs;
 
 /// A Gauss-Kronrod pair on `[-1, 1]`: the non-negative Kronrod nodes
 /// `xgk` (descending, the last 0), their weights `wgk`, and the Gauss
@@ -140,7 +141,7 @@ fn rule<F: FnMut(f64, &mut [Complex64])>(
             for (p, c) in content.iter_mut().enumerate() {
                 // |f| without hypot's overflow guard (the values here are
                 // far from the range's ends; hypot was 3 % of the cost)
-                *c += wk * buf[p].norm_sqr().sqrt();
+                *c += wk * cabs(buf[p]);
             }
             if i % 2 == 1 {
                 let wg = table.wg[i / 2] * jac;
