@@ -7,6 +7,7 @@
 //! Kelvin-Voigt damping).
 
 use num_complex::Complex64;
+use rayon::prelude::*;
 
 use crate::math::numerics::{csqrt, gauss_legendre};
 
@@ -317,18 +318,29 @@ impl KelvinVoigtLaw {
         let mut peak: f64 = 0.0;
         // the rising half hat of weight m, from step m - 1
         let mut rise_before = 0.0;
-        for (m, o) in out.iter_mut().enumerate() {
-            let (rise, fall) = step(m);
-            *o = rise_before + fall;
-            rise_before = rise;
-            peak = peak.max(o.abs());
-            if o.abs() < 1e-18 * peak && self.gamma * (m as f64 * dt) > 10.0 {
-                break;
+        // the steps are independent: a block of them in parallel, then
+        // summed in order (the same values as one step after the other)
+        for m0 in (0..n).step_by(KV_WEIGHT_BLOCK) {
+            let m1 = (m0 + KV_WEIGHT_BLOCK).min(n);
+            let steps: Vec<(f64, f64)> = (m0..m1).into_par_iter().map(step).collect();
+            for (m, (rise, fall)) in (m0..m1).zip(steps) {
+                let o = rise_before + fall;
+                out[m] = o;
+                rise_before = rise;
+                peak = peak.max(o.abs());
+                if o.abs() < 1e-18 * peak && self.gamma * (m as f64 * dt) > 10.0 {
+                    return out;
+                }
             }
         }
         out
     }
 }
+
+/// Steps of [`KelvinVoigtLaw::weights`] computed in parallel at a time
+/// (about 2 ms of work; at most one block is computed beyond the last
+/// non-zero weight).
+const KV_WEIGHT_BLOCK: usize = 4096;
 
 /// The start of a Kelvin-Voigt Euler-Bernoulli rail (`EI* = EI (1 + i w tau)`,
 /// mass `m`, pad damping `c` on the rail): the free rail's receptance
