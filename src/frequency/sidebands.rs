@@ -204,6 +204,32 @@ fn solve_sidebands(
     })
 }
 
+/// The receptance harmonics the sideband system of [`sideband_response`]
+/// with `P` sidebands needs at `omega` (rad/s) and `v` (m/s), in the form
+/// [`sideband_response_with_harmonics`] takes them: element `n + P` holds
+/// `alpha_j(Omega + n Omega_L, V)`, `j = -2P..2P`; one quadrature per
+/// frequency, in parallel (the values do not depend on the threads). They
+/// do not depend on the compliance coefficients, so a caller can compute
+/// them beside the parametric state.
+///
+/// # Errors
+/// As [`PeriodicTrack::receptance_harmonics`], for the first failing
+/// frequency in the order of `n`.
+pub fn sideband_harmonics(
+    pt: &dyn PeriodicTrack,
+    omega: f64,
+    v: f64,
+    p: usize,
+) -> Result<Vec<Vec<Complex64>>, Error> {
+    let omega_l = 2.0 * PI * v / pt.spacing_m();
+    let pi = p as i64;
+    let all: Vec<Result<Vec<Complex64>, Error>> = (-pi..=pi)
+        .into_par_iter()
+        .map(|n| pt.receptance_harmonics(omega + n as f64 * omega_l, v, 2 * p))
+        .collect();
+    all.into_iter().collect()
+}
+
 /// The matrix `alpha_w(Omega_m) delta_mn + alpha_{m-n}(Omega_n, V) + c_{m-n}`.
 fn operator(
     system: &System,
@@ -214,9 +240,8 @@ fn operator(
     p: usize,
 ) -> Result<DMatrix<Complex64>, Error> {
     let omega_l = 2.0 * PI * v / pt.spacing_m();
-    operator_with(system, omega, omega_l, c, p, |n| {
-        pt.receptance_harmonics(omega + n as f64 * omega_l, v, 2 * p)
-    })
+    let harmonics = sideband_harmonics(pt, omega, v, p)?;
+    sideband_operator(system, omega, omega_l, c, &harmonics)
 }
 
 /// The matrix of [`operator`] with the harmonics `alpha_j(Omega_n, V)`,

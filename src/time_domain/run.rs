@@ -24,7 +24,10 @@ use crate::convolution::{
 };
 use crate::error::{Error, NumericalError};
 use crate::excitation::{Excitation, HarmonicCorrugation};
-use crate::frequency::sidebands::{balance_compliance, compliance_coefficients, sideband_response};
+use crate::frequency::sidebands::{
+    balance_compliance, compliance_coefficients, sideband_harmonics, sideband_response,
+    sideband_response_with_harmonics,
+};
 use crate::green::{
     wheel_response, wheel_weights, GreenDiagnostics, GreenOptions, Kernels, PeriodicGreen,
 };
@@ -581,9 +584,21 @@ impl<'s> Solver<'s> {
         let commensurate = is_support_harmonic(omega, pg.support_passing_rad_s());
         if r.parametric_state == ParametricState::HarmonicBalance && !commensurate {
             let m = pg.harmonics();
-            let (c, d) = balance_compliance(self.system, pt, r.velocity, m, m)?;
+            // the sidebands' harmonics do not depend on the balance: both
+            // sets of quadratures at once
+            let (balance, harmonics) = rayon::join(
+                || balance_compliance(self.system, pt, r.velocity, m, m),
+                || sideband_harmonics(pt, omega, r.velocity, m),
+            );
+            let (c, d) = balance?;
             let (q_max, q_min) = balance_extrema(&d, marched.q0);
-            let sidebands = sideband_response(self.system, pt, omega, r.velocity, &c)?;
+            let sidebands = sideband_response_with_harmonics(
+                self.system,
+                omega,
+                pg.support_passing_rad_s(),
+                &c,
+                &harmonics?,
+            )?;
             return Ok(ParametricRun {
                 method: ParametricState::HarmonicBalance,
                 q_max,
