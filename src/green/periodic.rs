@@ -285,7 +285,6 @@ impl PeriodicGreen {
                 parameter: "track".into(),
                 reason: "the periodic-track kernels need a discretely supported track".into(),
             })?;
-        let nh = 2 * m + 1;
         let l = pt.spacing_m();
         let omega_l = TWO_PI * v / l;
         let start: Arc<dyn ShortTimeStart> = track.short_time_start();
@@ -316,14 +315,16 @@ impl PeriodicGreen {
         // to one quadrature per frequency
         let tables = match how {
             HarmonicsEvaluation::Table => {
-                // the exact band's table of an earlier folding serves again
-                let (lo, e) = exact_table.get_or_insert_with(|| exact_band_table(pt, v, m, w_u));
-                evals += *e;
-                lo.as_ref().and_then(|lo| {
-                    let (hi, e) = high_band_table(pt, v, m, w_u, w_top);
-                    evals += e;
-                    hi.map(|hi| (lo, hi))
-                })
+                // the exact band's table of an earlier folding serves again;
+                // the two bands' tables are independent: built at once
+                let high = || high_band_table(pt, v, m, w_u, w_top);
+                let (lo, (hi, e_hi)) = match exact_table.take() {
+                    Some(lo) => (lo, high()),
+                    None => rayon::join(|| exact_band_table(pt, v, m, w_u), high),
+                };
+                let (lo, e) = exact_table.insert(lo);
+                evals += *e + e_hi;
+                lo.as_ref().and_then(|lo| hi.map(|hi| (lo, hi)))
             }
             _ => None,
         };
@@ -441,27 +442,27 @@ impl PeriodicGreen {
             }
             exact = grid;
             prev_len = fft_len;
-            // b_p, p = 0..M, at any W (either sign) on this grid: exact or
-            // interpolated; b_p(-W) = conj(b_{-p}(W))
-            let b_row = |w: f64, out: &mut [Complex64]| {
+            // b_p, p in `ps` (within 0..=M), at any W (either sign) on this
+            // grid: exact or interpolated; b_p(-W) = conj(b_{-p}(W))
+            let b_row = |w: f64, ps: std::ops::Range<usize>, out: &mut [Complex64]| {
                 let aw = w.abs();
                 let k = (aw / dw).round() as usize;
                 let on_grid = k <= k_u && (aw - k as f64 * dw).abs() <= 1e-9 * dw;
                 if w >= 0.0 {
                     if on_grid {
-                        out.copy_from_slice(&exact[k][m..nh]);
+                        out.copy_from_slice(&exact[k][m + ps.start..m + ps.end]);
                     } else {
-                        cubic_ln_row(&geo_y, ln0, h_ln, aw, m..nh, out);
+                        cubic_ln_row(&geo_y, ln0, h_ln, aw, ps.map(|p| m + p), out);
                         let s = start.unscale_remainder(Complex64::new(1.0, 0.0), aw);
                         out.iter_mut().for_each(|o| *o *= s);
                     }
                 } else {
                     if on_grid {
-                        for (o, p) in out.iter_mut().zip(m..nh) {
-                            *o = exact[k][nh - 1 - p];
+                        for (o, p) in out.iter_mut().zip(ps) {
+                            *o = exact[k][m - p];
                         }
                     } else {
-                        cubic_ln_row(&geo_y, ln0, h_ln, aw, (m..nh).map(|p| nh - 1 - p), out);
+                        cubic_ln_row(&geo_y, ln0, h_ln, aw, ps.map(|p| m - p), out);
                         let s = start.unscale_remainder(Complex64::new(1.0, 0.0), aw);
                         out.iter_mut().for_each(|o| *o *= s);
                     }
@@ -472,44 +473,46 @@ impl PeriodicGreen {
             let mut planner = FftPlanner::<f64>::new();
             let ifft = planner.plan_fft_inverse(fft_len);
             let scale = 1.0 / fft_len as f64;
-            // p >= 0 only: g_{-p} = conj(g_p) exactly; the spectra of all
-            // harmonics row by row (`rows[j * (M + 1) + p]`), one
-            // interpolation basis and one sinc^2 per frequency
-            let width = m + 1;
-            let mut rows = vec![Complex64::new(0.0, 0.0); fft_len * width];
-            rows.par_chunks_mut(width * 256)
-                .enumerate()
-                .for_each(|(c, chunk)| {
-                    let mut b = vec![Complex64::new(0.0, 0.0); width];
-                    for (r, row) in chunk.chunks_mut(width).enumerate() {
-                        let j = c * 256 + r;
-                        let jj = if j <= half {
-                            j as f64
-                        } else {
-                            j as f64 - fft_len as f64
-                        };
-                        let w0 = jj * dw;
-                        for q in -(opts.aliases as i64)..=(opts.aliases as i64) {
-                            let w = w0 + q as f64 * period_w;
-                            b_row(w, &mut b);
-                            let s = sinc2(0.5 * w * dt);
-                            for (o, bp) in row.iter_mut().zip(&b) {
-                                *o += bp * s;
+            // the kernels g_p, p in `ps` (p >= 0 only: g_{-p} = conj(g_p)
+            // exactly): their spectra row by row (`rows[j * width + p]`),
+            // one interpolation basis and one sinc^2 per frequency
+            let kernels_of = |ps: std::ops::Range<usize>| -> Vec<Vec<Complex64>> {
+                let width = ps.len();
+                let mut rows = vec![Complex64::new(0.0, 0.0); fft_len * width];
+                rows.par_chunks_mut(width * 256)
+                    .enumerate()
+                    .for_each(|(c, chunk)| {
+                        let mut b = vec![Complex64::new(0.0, 0.0); width];
+                        for (r, row) in chunk.chunks_mut(width).enumerate() {
+                            let j = c * 256 + r;
+                            let jj = if j <= half {
+                                j as f64
+                            } else {
+                                j as f64 - fft_len as f64
+                            };
+                            let w0 = jj * dw;
+                            for q in -(opts.aliases as i64)..=(opts.aliases as i64) {
+                                let w = w0 + q as f64 * period_w;
+                                b_row(w, ps.clone(), &mut b);
+                                let s = sinc2(0.5 * w * dt);
+                                for (o, bp) in row.iter_mut().zip(&b) {
+                                    *o += bp * s;
+                                }
                             }
                         }
-                    }
-                });
-            let mut kernels: Vec<Vec<Complex64>> = (0..width)
-                .into_par_iter()
-                .map(|p| {
-                    let mut spec: Vec<Complex64> =
-                        rows.iter().skip(p).step_by(width).copied().collect();
-                    ifft.process(&mut spec);
-                    spec.iter_mut().for_each(|x| *x *= scale);
-                    spec
-                })
-                .collect();
-            drop(rows);
+                    });
+                (0..width)
+                    .into_par_iter()
+                    .map(|p| {
+                        let mut spec: Vec<Complex64> =
+                            rows.iter().skip(p).step_by(width).copied().collect();
+                        ifft.process(&mut spec);
+                        spec.iter_mut().for_each(|x| *x *= scale);
+                        spec
+                    })
+                    .collect()
+            };
+            let mut kernels = kernels_of(0..1);
             let wmax = analytic
                 .iter()
                 .zip(&kernels[0])
@@ -517,22 +520,45 @@ impl PeriodicGreen {
                 .fold(0.0, f64::max);
             // the tail (the last eighth of the weights kept) and the leak of
             // the truncated alias series before t = 0 (the last quarter)
-            let peak = |r: std::ops::Range<usize>| {
+            let peak = |kernels: &[Vec<Complex64>], r: std::ops::Range<usize>| {
                 kernels
                     .iter()
                     .map(|k| k[r.clone()].iter().map(|x| x.norm()).fold(0.0, f64::max))
                     .fold(0.0, f64::max)
             };
-            let (tail, leak) = (peak(tail_range(fft_len)), peak(leak_range(fft_len)));
             let tol = PERIODIC_TAIL_TOLERANCE.max(opts.tail_tolerance);
+            // the larger of tail and leak, relative to the peak weight
+            let ratio = |tail: f64, leak: f64| {
+                if wmax > 0.0 {
+                    tail.max(leak) / wmax
+                } else {
+                    0.0
+                }
+            };
+            // g_0 rings longest: a window its tail says is too short is
+            // doubled before the other kernels are transformed (unless its
+            // leak before t = 0 asks for more aliases)
+            let (tail0, leak0) = (
+                peak(&kernels, tail_range(fft_len)),
+                peak(&kernels, leak_range(fft_len)),
+            );
+            let leaks = leak0 > tol * wmax && leak0 > tail0;
+            if !leaks
+                && !window_enough(ratio(tail0, leak0), tol, fft_len, n)
+                && fft_len < opts.max_fft_len
+            {
+                fft_len *= 2;
+                continue;
+            }
+            kernels.extend(kernels_of(1..m + 1));
+            let (tail, leak) = (
+                peak(&kernels, tail_range(fft_len)),
+                peak(&kernels, leak_range(fft_len)),
+            );
             if leak > tol * wmax && leak > tail {
                 return Ok(Err(leak / wmax));
             }
-            let tail_ratio = if wmax > 0.0 {
-                tail.max(leak) / wmax
-            } else {
-                0.0
-            };
+            let tail_ratio = ratio(tail, leak);
             let enough = window_enough(tail_ratio, tol, fft_len, n);
             if !enough && fft_len < opts.max_fft_len {
                 fft_len *= 2;
