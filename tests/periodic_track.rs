@@ -97,10 +97,11 @@ fn grid_kernels_agree_with_the_per_frequency_kernels() {
 
 /// The kernels from the checked tables of the harmonics (the default,
 /// `HarmonicsEvaluation::Table`) and from one quadrature per frequency may
-/// differ by the tables' tolerance (1e-6 of `max_p |alpha_p|`) and the
-/// quadrature's error (about 1e-6); as weights, at most this fraction of
-/// the largest weight of `g_0` (measured 2.3e-8: the errors are spread
-/// over the spectrum, each weight sees their average).
+/// differ by the tables' tolerances (1e-5 of `max_p |alpha_p|` in the
+/// exact band, 1e-6 above it) and the quadrature's error (about 1e-6); as
+/// weights, at most this fraction of the largest weight of `g_0`
+/// (measured 1.5e-7: the errors are spread over the spectrum, each weight
+/// sees their average).
 const TABLE_KERNEL_REL: f64 = 1e-6;
 
 /// The table and the per-frequency evaluation give the same kernels within

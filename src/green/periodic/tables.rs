@@ -10,24 +10,29 @@ use super::{
     PERIODIC_INTERPOLATION_TOLERANCE,
 };
 use crate::error::{Error, NumericalError};
-use crate::track::discrete::table::{HarmonicsTable, TableOptions, DEFAULT_TABLE_TOLERANCE};
+#[cfg(doc)]
+use crate::track::discrete::table::DEFAULT_TABLE_TOLERANCE;
+use crate::track::discrete::table::{HarmonicsTable, TableOptions, QUADRATURE_TOLERANCE};
 use crate::track::{PeriodicTrack, ShortTimeStart};
 /// Relative tolerance of the exact band's [`HarmonicsTable`]
 /// ([`HarmonicsEvaluation::Table`]), of `max_p |alpha_p|` at its test
-/// points: the table's own default, the quadrature's actual error (about
-/// 1e-6 of `|alpha_0|`; a tighter table chases the quadrature's noise).
-/// Measured on `slab-discrete` at 84 m/s, 30 um / 80 mm, M = 8, dt = 7.5 us:
-/// the tables (both bands) instead of one quadrature per frequency moved the
-/// kernels' weights by 2.3e-8 of the largest, `Q_max` by 1.5e-9 relative
-/// (134712.81830 -> 134712.81850 N) and `Q_min` by 1.2e-8 of `Q_max`, far
-/// below the 1e-6 of the harmonic-count criterion; 1100 quadratures
-/// instead of 2284. A tolerance of 1e-5 would take 489 instead of 777 in
-/// the exact band. Warm-starting the tables' batches
-/// ([`PeriodicTrack::receptance_harmonics_grid`]) then moved `Q_max` by
-/// 1.0e-7 relative at the run's own step of 7.44 us (134712.8238 ->
-/// 134712.8099 N; 988 quadratures before and after, at 7.44 and 7.5 us,
-/// each cheaper: 14 % fewer instructions in the whole run).
-pub const PERIODIC_TABLE_TOLERANCE: f64 = DEFAULT_TABLE_TOLERANCE;
+/// points: the quadrature's stated tolerance ([`QUADRATURE_TOLERANCE`],
+/// on its conservative `|K15 - G7|` estimate), ten times the table's
+/// default ([`DEFAULT_TABLE_TOLERANCE`], the quadrature's actual error).
+/// The kernels' weights average the table's errors over the band, so
+/// its effect on the run stays below that of the quadrature's own error.
+/// Measured on `slab-discrete` at 84 m/s, 30 um / 80 mm, M = 8, dt =
+/// 7.44 us, 0.80 s: 434 quadratures in the exact band instead of 698 at
+/// 1e-6; `Q_max` moved by 3.9e-8 relative (134712.81288 -> 134712.80758 N),
+/// `Q_min` by 1.2e-8 of `Q_max`, while the quadrature at `rel_tol = 1e-6`
+/// instead of its default 1e-5 moves `Q_max` by 9.3e-8 (to 134712.80033
+/// N), all far below the 1e-6 of the harmonic-count criterion. (Earlier,
+/// at 1e-6: the tables instead of one quadrature per frequency moved the
+/// kernels' weights by 2.3e-8 of the largest and `Q_max` by 1.5e-9
+/// relative, with 1100 quadratures instead of 2284; warm-starting the
+/// tables' batches ([`PeriodicTrack::receptance_harmonics_grid`]) made
+/// each quadrature cheaper, 14 % fewer instructions in the whole run.)
+pub const PERIODIC_TABLE_TOLERANCE: f64 = QUADRATURE_TOLERANCE;
 
 /// Relative tolerance of the table of the harmonics above the exact band
 /// ([`HarmonicsEvaluation::Table`], in `ln W`), of `max_p |alpha_p|` at its
