@@ -285,6 +285,7 @@ impl PeriodicGreen {
                 parameter: "track".into(),
                 reason: "the periodic-track kernels need a discretely supported track".into(),
             })?;
+        let nh = 2 * m + 1;
         let l = pt.spacing_m();
         let omega_l = TWO_PI * v / l;
         let start: Arc<dyn ShortTimeStart> = track.short_time_start();
@@ -442,27 +443,27 @@ impl PeriodicGreen {
             }
             exact = grid;
             prev_len = fft_len;
-            // b_p, p in `ps` (within 0..=M), at any W (either sign) on this
-            // grid: exact or interpolated; b_p(-W) = conj(b_{-p}(W))
-            let b_row = |w: f64, ps: std::ops::Range<usize>, out: &mut [Complex64]| {
+            // b_p, p = 0..M, at any W (either sign) on this grid: exact or
+            // interpolated; b_p(-W) = conj(b_{-p}(W))
+            let b_row = |w: f64, out: &mut [Complex64]| {
                 let aw = w.abs();
                 let k = (aw / dw).round() as usize;
                 let on_grid = k <= k_u && (aw - k as f64 * dw).abs() <= 1e-9 * dw;
                 if w >= 0.0 {
                     if on_grid {
-                        out.copy_from_slice(&exact[k][m + ps.start..m + ps.end]);
+                        out.copy_from_slice(&exact[k][m..nh]);
                     } else {
-                        cubic_ln_row(&geo_y, ln0, h_ln, aw, ps.map(|p| m + p), out);
+                        cubic_ln_row(&geo_y, ln0, h_ln, aw, m..nh, out);
                         let s = start.unscale_remainder(Complex64::new(1.0, 0.0), aw);
                         out.iter_mut().for_each(|o| *o *= s);
                     }
                 } else {
                     if on_grid {
-                        for (o, p) in out.iter_mut().zip(ps) {
-                            *o = exact[k][m - p];
+                        for (o, p) in out.iter_mut().zip(m..nh) {
+                            *o = exact[k][nh - 1 - p];
                         }
                     } else {
-                        cubic_ln_row(&geo_y, ln0, h_ln, aw, ps.map(|p| m - p), out);
+                        cubic_ln_row(&geo_y, ln0, h_ln, aw, (m..nh).map(|p| nh - 1 - p), out);
                         let s = start.unscale_remainder(Complex64::new(1.0, 0.0), aw);
                         out.iter_mut().for_each(|o| *o *= s);
                     }
@@ -473,46 +474,42 @@ impl PeriodicGreen {
             let mut planner = FftPlanner::<f64>::new();
             let ifft = planner.plan_fft_inverse(fft_len);
             let scale = 1.0 / fft_len as f64;
-            // the kernels g_p, p in `ps` (p >= 0 only: g_{-p} = conj(g_p)
-            // exactly): their spectra row by row (`rows[j * width + p]`),
-            // one interpolation basis and one sinc^2 per frequency
-            let kernels_of = |ps: std::ops::Range<usize>| -> Vec<Vec<Complex64>> {
-                let width = ps.len();
-                let mut rows = vec![Complex64::new(0.0, 0.0); fft_len * width];
-                rows.par_chunks_mut(width * 256)
-                    .enumerate()
-                    .for_each(|(c, chunk)| {
-                        let mut b = vec![Complex64::new(0.0, 0.0); width];
-                        for (r, row) in chunk.chunks_mut(width).enumerate() {
-                            let j = c * 256 + r;
-                            let jj = if j <= half {
-                                j as f64
-                            } else {
-                                j as f64 - fft_len as f64
-                            };
-                            let w0 = jj * dw;
-                            for q in -(opts.aliases as i64)..=(opts.aliases as i64) {
-                                let w = w0 + q as f64 * period_w;
-                                b_row(w, ps.clone(), &mut b);
-                                let s = sinc2(0.5 * w * dt);
-                                for (o, bp) in row.iter_mut().zip(&b) {
-                                    *o += bp * s;
-                                }
+            // p >= 0 only: g_{-p} = conj(g_p) exactly; the spectra of all
+            // harmonics row by row (`rows[j * (M + 1) + p]`), one
+            // interpolation basis and one sinc^2 per frequency
+            let width = m + 1;
+            let mut rows = vec![Complex64::new(0.0, 0.0); fft_len * width];
+            rows.par_chunks_mut(width * 256)
+                .enumerate()
+                .for_each(|(c, chunk)| {
+                    let mut b = vec![Complex64::new(0.0, 0.0); width];
+                    for (r, row) in chunk.chunks_mut(width).enumerate() {
+                        let j = c * 256 + r;
+                        let jj = if j <= half {
+                            j as f64
+                        } else {
+                            j as f64 - fft_len as f64
+                        };
+                        let w0 = jj * dw;
+                        for q in -(opts.aliases as i64)..=(opts.aliases as i64) {
+                            let w = w0 + q as f64 * period_w;
+                            b_row(w, &mut b);
+                            let s = sinc2(0.5 * w * dt);
+                            for (o, bp) in row.iter_mut().zip(&b) {
+                                *o += bp * s;
                             }
                         }
-                    });
-                (0..width)
-                    .into_par_iter()
-                    .map(|p| {
-                        let mut spec: Vec<Complex64> =
-                            rows.iter().skip(p).step_by(width).copied().collect();
-                        ifft.process(&mut spec);
-                        spec.iter_mut().for_each(|x| *x *= scale);
-                        spec
-                    })
-                    .collect()
+                    }
+                });
+            // the kernel g_p from its spectrum
+            let kernel_of = |p: usize| -> Vec<Complex64> {
+                let mut spec: Vec<Complex64> =
+                    rows.iter().skip(p).step_by(width).copied().collect();
+                ifft.process(&mut spec);
+                spec.iter_mut().for_each(|x| *x *= scale);
+                spec
             };
-            let mut kernels = kernels_of(0..1);
+            let mut kernels = vec![kernel_of(0)];
             let wmax = analytic
                 .iter()
                 .zip(&kernels[0])
@@ -550,7 +547,13 @@ impl PeriodicGreen {
                 fft_len *= 2;
                 continue;
             }
-            kernels.extend(kernels_of(1..m + 1));
+            kernels.extend(
+                (1..width)
+                    .into_par_iter()
+                    .map(kernel_of)
+                    .collect::<Vec<_>>(),
+            );
+            drop(rows);
             let (tail, leak) = (
                 peak(&kernels, tail_range(fft_len)),
                 peak(&kernels, leak_range(fft_len)),
