@@ -338,8 +338,8 @@ impl KelvinVoigtLaw {
 }
 
 /// Steps of [`KelvinVoigtLaw::weights`] computed in parallel at a time
-/// (about 2 ms of work; at most one block is computed beyond the last
-/// non-zero weight).
+/// (40960 Gauss-Legendre points, a few milliseconds; at most one block is
+/// computed beyond the last non-zero weight).
 const KV_WEIGHT_BLOCK: usize = 4096;
 
 /// The start of a Kelvin-Voigt Euler-Bernoulli rail (`EI* = EI (1 + i w tau)`,
