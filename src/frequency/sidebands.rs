@@ -23,6 +23,7 @@ use rayon::prelude::*;
 
 use crate::error::{Error, NumericalError, ParameterError};
 use crate::system::System;
+use crate::track::discrete::table::HarmonicsTable;
 use crate::track::PeriodicTrack;
 
 /// The sideband response: `D_n` per unit roughness phasor, `n = -P..P`
@@ -374,6 +375,53 @@ pub fn parametric_harmonic_balance(
     p: usize,
     m: usize,
 ) -> Result<Vec<Complex64>, Error> {
+    let harmonics = balance_harmonics(pt, v, p, m, None)?;
+    balance_from_harmonics(system, pt, v, q0, p, m, harmonics)
+}
+
+/// The receptance harmonics of the harmonic balance with `P` force
+/// harmonics and `M` rail harmonics at `v` (m/s): element `n` holds
+/// `alpha_j(n Omega_L, V)`, `|j| <= M` (index `j + M`), m/N, `n = 0..P`;
+/// each interpolated from `table` (a checked table of the `2M + 1`
+/// harmonics at `v`, e.g. [`crate::green::PeriodicGreen::harmonics_table`])
+/// where its range holds `n Omega_L`, else one quadrature (in parallel).
+///
+/// # Errors
+/// As [`PeriodicTrack::receptance_harmonics`] and
+/// [`HarmonicsTable::evaluate`], for the first failing `n`.
+pub fn balance_harmonics(
+    pt: &dyn PeriodicTrack,
+    v: f64,
+    p: usize,
+    m: usize,
+    table: Option<&HarmonicsTable>,
+) -> Result<Vec<Vec<Complex64>>, Error> {
+    let omega_l = 2.0 * PI * v / pt.spacing_m();
+    let table = table.filter(|t| t.len() == 2 * m + 1);
+    let all: Vec<Result<Vec<Complex64>, Error>> = (0..=p)
+        .into_par_iter()
+        .map(|n| {
+            let w = n as f64 * omega_l;
+            match table {
+                Some(t) if t.range().0 <= w && w <= t.range().1 => t.evaluate(w),
+                _ => pt.receptance_harmonics(w, v, m),
+            }
+        })
+        .collect();
+    all.into_iter().collect()
+}
+
+/// [`parametric_harmonic_balance`] from the harmonics of
+/// [`balance_harmonics`].
+fn balance_from_harmonics(
+    system: &System,
+    pt: &dyn PeriodicTrack,
+    v: f64,
+    q0: f64,
+    p: usize,
+    m: usize,
+    mut harmonics: Vec<Vec<Complex64>>,
+) -> Result<Vec<Complex64>, Error> {
     let omega_l = 2.0 * PI * v / pt.spacing_m();
     let c_h = system.contact().hertz_constant();
     let pi = p as i64;
@@ -382,15 +430,19 @@ pub fn parametric_harmonic_balance(
     // conj(alpha_p(W))), so the real force stays real through Newton
     // (only |m| <= M drive the balance, so only those are computed: the
     // force harmonics P may exceed the harmonics' own limit)
-    let mut qs = pt.receptance_harmonics(0.0, v, m)?;
+    let positive = harmonics.split_off(1);
+    let mut qs = harmonics.into_iter().next().unwrap_or_default();
+    if qs.len() != 2 * m + 1 || positive.len() != p || positive.iter().any(|h| h.len() != 2 * m + 1)
+    {
+        return Err(ParameterError::Inconsistent {
+            parameter: "harmonic-balance receptance harmonics".into(),
+            reason: format!("{} lists wanted of {} harmonics each", p + 1, 2 * m + 1),
+        }
+        .into());
+    }
     for k in 1..=m {
         qs[m - k] = qs[m + k].conj();
     }
-    // one quadrature per harmonic, independent: in parallel (same values)
-    let positive: Vec<Vec<Complex64>> = (1..=pi)
-        .into_par_iter()
-        .map(|n| pt.receptance_harmonics(n as f64 * omega_l, v, m))
-        .collect::<Result<_, _>>()?;
     // alpha_d(n Omega_L), |d| <= M
     let alpha = |d: i64, n: i64| -> Complex64 {
         if n > 0 {
@@ -519,9 +571,28 @@ pub fn balance_compliance(
     p: usize,
     m: usize,
 ) -> Result<(Vec<Complex64>, Vec<Complex64>), Error> {
+    balance_compliance_with(system, pt, v, p, m, None)
+}
+
+/// [`balance_compliance`] with the balance's receptance harmonics taken
+/// from `table` where it covers them ([`balance_harmonics`]; the run on a
+/// periodic track passes the table its kernels were sampled from, so the
+/// balance and the march see the same harmonics).
+///
+/// # Errors
+/// As [`balance_compliance`].
+pub fn balance_compliance_with(
+    system: &System,
+    pt: &dyn PeriodicTrack,
+    v: f64,
+    p: usize,
+    m: usize,
+    table: Option<&HarmonicsTable>,
+) -> Result<(Vec<Complex64>, Vec<Complex64>), Error> {
     let q0 = system.contact().static_load();
     let pb = (BALANCE_PER_HARMONIC * m).max(BALANCE_MIN_HARMONICS);
-    let d = parametric_harmonic_balance(system, pt, v, q0, pb, m)?;
+    let harmonics = balance_harmonics(pt, v, pb, m, table)?;
+    let d = balance_from_harmonics(system, pt, v, q0, pb, m, harmonics)?;
     let omega_l = 2.0 * PI * v / pt.spacing_m();
     let n = COMPLIANCE_SAMPLES_PER_HARMONIC * (2 * pb.max(2 * p) + 1);
     let dt = 2.0 * PI / omega_l / n as f64;

@@ -160,6 +160,9 @@ pub struct PeriodicGreen {
     /// `supports[p]`, `p = 0..M`: the weights of `g_{+-p}` vanish from this
     /// index on (steps).
     supports: Vec<usize>,
+    /// The exact band's checked table of the harmonics (when the kernels
+    /// were sampled from it).
+    exact_table: Option<HarmonicsTable>,
     diagnostics: PeriodicDiagnostics,
 }
 
@@ -632,6 +635,7 @@ impl PeriodicGreen {
                 weights,
                 quasi_static,
                 supports,
+                exact_table: tables.as_ref().map(|(lo, _)| (*lo).clone()),
                 diagnostics: PeriodicDiagnostics {
                     window_s: fft_len as f64 * dt,
                     tail_ratio,
@@ -659,6 +663,15 @@ impl PeriodicGreen {
     /// The harmonic count `M`.
     pub fn harmonics(&self) -> usize {
         self.m
+    }
+
+    /// The checked table of the harmonics `alpha_p(Omega, V)`, `|p| <= M`
+    /// (m/N), over the exact band `[0, max(exact_up_to_hz, 2 f_pp)]` that
+    /// the kernels' spectra were sampled from
+    /// ([`HarmonicsEvaluation::Table`]); `None` if the kernels were sampled
+    /// otherwise.
+    pub fn harmonics_table(&self) -> Option<&HarmonicsTable> {
+        self.exact_table.as_ref()
     }
 
     /// Support-passing angular frequency `Omega_L = 2 pi V / L`, rad/s.

@@ -25,7 +25,7 @@ use crate::convolution::{
 use crate::error::{Error, NumericalError};
 use crate::excitation::{Excitation, HarmonicCorrugation};
 use crate::frequency::sidebands::{
-    balance_compliance, compliance_coefficients, sideband_harmonics, sideband_response,
+    balance_compliance_with, compliance_coefficients, sideband_harmonics, sideband_response,
     sideband_response_with_harmonics,
 };
 use crate::green::{
@@ -587,7 +587,7 @@ impl<'s> Solver<'s> {
             // the sidebands' harmonics do not depend on the balance: both
             // sets of quadratures at once
             let (balance, harmonics) = rayon::join(
-                || balance_compliance(self.system, pt, r.velocity, m, m),
+                || balance_compliance_with(self.system, pt, r.velocity, m, m, pg.harmonics_table()),
                 || sideband_harmonics(pt, omega, r.velocity, m),
             );
             let (c, d) = balance?;
