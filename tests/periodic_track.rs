@@ -391,3 +391,42 @@ fn periodic_folding_adapts_on_a_timoshenko_rail() {
     );
     assert!(diff < PERIODIC_FOLDING_VS_REFERENCE, "{diff:e}");
 }
+
+/// The harmonic balance from the kernels' exact-band table (what the run
+/// uses) and from one quadrature per frequency may differ by the table's
+/// tolerance (1e-5 of `max_p |alpha_p|`), which the balance's force
+/// harmonics inherit relative to the largest of them (measured 1.4e-7 at
+/// 84 m/s, M = 4: the table's actual errors at the support-passing
+/// harmonics are far below its tolerance).
+const BALANCE_TABLE_REL: f64 = 1e-5;
+
+/// The harmonic balance of the parametric state takes its harmonics from
+/// `PeriodicGreen::harmonics_table` where it covers them and agrees with
+/// the balance from quadratures within [`BALANCE_TABLE_REL`]; a table of
+/// another harmonic count is not used.
+#[test]
+fn balance_from_the_kernels_table_agrees_with_the_quadratures() {
+    use wheelrail::frequency::sidebands::{balance_compliance, balance_compliance_with};
+    let sys = System::from_config(&Config::preset("slab-discrete").unwrap()).unwrap();
+    let pt = sys.track().periodic().unwrap();
+    let (v, dt, n, m) = (84.0, 2e-5, 20_000, 4);
+    let g = PeriodicGreen::new(sys.track(), v, dt, n, m, &GreenOptions::default()).unwrap();
+    let table = g
+        .harmonics_table()
+        .expect("the default evaluation builds the table");
+    let (_, d_ref) = balance_compliance(&sys, pt, v, m, m).unwrap();
+    let (_, d_tab) = balance_compliance_with(&sys, pt, v, m, m, Some(table)).unwrap();
+    let peak = d_ref.iter().map(|d| d.norm()).fold(0.0, f64::max);
+    let worst = d_ref
+        .iter()
+        .zip(&d_tab)
+        .map(|(a, b)| (a - b).norm() / peak)
+        .fold(0.0, f64::max);
+    eprintln!("balance from the table vs quadratures: {worst:e} of the largest force harmonic");
+    assert!(worst <= BALANCE_TABLE_REL, "{worst:e}");
+    assert!(worst > 0.0, "the table was not used");
+    // a table of M = 4 harmonics does not serve a balance with M = 2
+    let (_, d2) = balance_compliance(&sys, pt, v, 2, 2).unwrap();
+    let (_, d2_tab) = balance_compliance_with(&sys, pt, v, 2, 2, Some(table)).unwrap();
+    assert_eq!(d2, d2_tab);
+}
