@@ -430,3 +430,47 @@ fn balance_from_the_kernels_table_agrees_with_the_quadratures() {
     let (_, d2_tab) = balance_compliance_with(&sys, pt, v, 2, 2, Some(table)).unwrap();
     assert_eq!(d2, d2_tab);
 }
+
+/// The `M`-harmonic and the `2P`-harmonic quadratures of the same
+/// integrals (different partitions and error norms) agree within the
+/// quadrature's stated tolerance, 1e-5 of `max_p |alpha_p|`.
+const HARMONIC_QUADRATURE_REL: f64 = 1e-5;
+
+/// The sideband system's harmonics kept to the march's `M`
+/// (`sideband_harmonics_kept`): from the kernels' table (both signs of
+/// `Omega_n`: the corrugation at 1 kHz, 4 sidebands of 129 Hz, and at
+/// 300 Hz, where `Omega_n < 0`) they agree with their quadratures within
+/// the table's tolerance, [`BALANCE_TABLE_REL`] of `max |alpha_j|`; they
+/// equal the full system's harmonics `|j| <= M` from quadratures and are
+/// zero beyond.
+#[test]
+fn kept_sideband_harmonics_from_the_table_agree_with_the_quadratures() {
+    use wheelrail::frequency::sidebands::{sideband_harmonics, sideband_harmonics_kept};
+    let sys = System::from_config(&Config::preset("slab-discrete").unwrap()).unwrap();
+    let pt = sys.track().periodic().unwrap();
+    let (v, dt, n, m) = (84.0, 2e-5, 20_000, 4);
+    let g = PeriodicGreen::new(sys.track(), v, dt, n, m, &GreenOptions::default()).unwrap();
+    let table = g.harmonics_table().unwrap();
+    for f_hz in [1000.0, 300.0] {
+        let omega = 2.0 * PI * f_hz;
+        let quad = sideband_harmonics_kept(pt, omega, v, m, m, None).unwrap();
+        let tab = sideband_harmonics_kept(pt, omega, v, m, m, Some(table)).unwrap();
+        let full = sideband_harmonics(pt, omega, v, m).unwrap();
+        let scale = quad.iter().flatten().map(|a| a.norm()).fold(0.0, f64::max);
+        let mut worst: f64 = 0.0;
+        for ((q, t), f) in quad.iter().zip(&tab).zip(&full) {
+            for (j, ((a, b), c)) in q.iter().zip(t).zip(f).enumerate() {
+                let j = j as i64 - 2 * m as i64;
+                if j.abs() > m as i64 {
+                    assert_eq!((a.norm(), b.norm()), (0.0, 0.0), "j = {j}");
+                } else {
+                    worst = worst.max((a - b).norm() / scale);
+                    assert!((a - c).norm() <= HARMONIC_QUADRATURE_REL * scale, "j = {j}");
+                }
+            }
+        }
+        eprintln!("{f_hz} Hz: kept harmonics from the table vs quadratures {worst:e}");
+        assert!(worst <= BALANCE_TABLE_REL, "{worst:e}");
+        assert!(worst > 0.0, "the table was not used");
+    }
+}

@@ -231,6 +231,58 @@ pub fn sideband_harmonics(
     all.into_iter().collect()
 }
 
+/// The receptance harmonics of the sideband system with `P` sidebands
+/// truncated to the `M` harmonics a march on the periodic track keeps: as
+/// [`sideband_harmonics`] (element `n + P` holds `alpha_j(Omega + n
+/// Omega_L, V)`, `j = -2P..2P`, index `j + 2P`), with `alpha_j = 0` for
+/// `|j| > M` (the truncation the march and the harmonic balance make);
+/// the kept harmonics interpolated from `table` (a checked table of the
+/// `2M + 1` harmonics at `v`, e.g.
+/// [`crate::green::PeriodicGreen::harmonics_table`]) where its range holds
+/// `|Omega_n|` (`alpha_j(-W) = conj(alpha_{-j}(W))`), else one quadrature
+/// of `M` harmonics per frequency (in parallel).
+///
+/// # Errors
+/// As [`PeriodicTrack::receptance_harmonics`] and
+/// [`HarmonicsTable::evaluate`], for the first failing `n`.
+pub fn sideband_harmonics_kept(
+    pt: &dyn PeriodicTrack,
+    omega: f64,
+    v: f64,
+    p: usize,
+    m: usize,
+    table: Option<&HarmonicsTable>,
+) -> Result<Vec<Vec<Complex64>>, Error> {
+    let omega_l = 2.0 * PI * v / pt.spacing_m();
+    let table = table.filter(|t| t.len() == 2 * m + 1);
+    let (pi, mi) = (p as i64, m as i64);
+    let kept = mi.min(2 * pi);
+    let all: Vec<Result<Vec<Complex64>, Error>> = (-pi..=pi)
+        .into_par_iter()
+        .map(|n| {
+            let w = omega + n as f64 * omega_l;
+            let aw = w.abs();
+            let a = match table {
+                Some(t) if t.range().0 <= aw && aw <= t.range().1 => {
+                    let a = t.evaluate(aw)?;
+                    if w < 0.0 {
+                        (0..=2 * m).map(|i| a[2 * m - i].conj()).collect()
+                    } else {
+                        a
+                    }
+                }
+                _ => pt.receptance_harmonics(w, v, m)?,
+            };
+            let mut out = vec![Complex64::new(0.0, 0.0); 4 * p + 1];
+            for j in -kept..=kept {
+                out[(j + 2 * pi) as usize] = a[(j + mi) as usize];
+            }
+            Ok(out)
+        })
+        .collect();
+    all.into_iter().collect()
+}
+
 /// The matrix `alpha_w(Omega_m) delta_mn + alpha_{m-n}(Omega_n, V) + c_{m-n}`.
 fn operator(
     system: &System,

@@ -25,7 +25,7 @@ use crate::convolution::{
 use crate::error::{Error, NumericalError};
 use crate::excitation::{Excitation, HarmonicCorrugation};
 use crate::frequency::sidebands::{
-    balance_compliance_with, compliance_coefficients, sideband_harmonics, sideband_response,
+    balance_compliance_with, compliance_coefficients, sideband_harmonics_kept,
     sideband_response_with_harmonics,
 };
 use crate::green::{
@@ -588,7 +588,7 @@ impl<'s> Solver<'s> {
             // sets of quadratures at once
             let (balance, harmonics) = rayon::join(
                 || balance_compliance_with(self.system, pt, r.velocity, m, m, pg.harmonics_table()),
-                || sideband_harmonics(pt, omega, r.velocity, m),
+                || sideband_harmonics_kept(pt, omega, r.velocity, m, m, pg.harmonics_table()),
             );
             let (c, d) = balance?;
             let (q_max, q_min) = balance_extrema(&d, marched.q0);
@@ -644,7 +644,16 @@ impl<'s> Solver<'s> {
             self.system.contact().hertz_constant(),
             pg.harmonics(),
         )?;
-        let sidebands = sideband_response(self.system, pt, omega, r.velocity, &c)?;
+        let m = pg.harmonics();
+        let p = (c.len() - 1) / 4;
+        let harmonics = sideband_harmonics_kept(pt, omega, r.velocity, p, m, pg.harmonics_table())?;
+        let sidebands = sideband_response_with_harmonics(
+            self.system,
+            omega,
+            pg.support_passing_rad_s(),
+            &c,
+            &harmonics,
+        )?;
         Ok(ParametricRun {
             method: ParametricState::SmoothMarch,
             q_max: steady.q_max,
