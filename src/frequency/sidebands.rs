@@ -260,19 +260,7 @@ pub fn sideband_harmonics_kept(
     let all: Vec<Result<Vec<Complex64>, Error>> = (-pi..=pi)
         .into_par_iter()
         .map(|n| {
-            let w = omega + n as f64 * omega_l;
-            let aw = w.abs();
-            let a = match table {
-                Some(t) if t.range().0 <= aw && aw <= t.range().1 => {
-                    let a = t.evaluate(aw)?;
-                    if w < 0.0 {
-                        (0..=2 * m).map(|i| a[2 * m - i].conj()).collect()
-                    } else {
-                        a
-                    }
-                }
-                _ => pt.receptance_harmonics(w, v, m)?,
-            };
+            let a = harmonics_at(pt, table, omega + n as f64 * omega_l, v, m)?;
             let mut out = vec![Complex64::new(0.0, 0.0); 4 * p + 1];
             for j in -kept..=kept {
                 out[(j + 2 * pi) as usize] = a[(j + mi) as usize];
@@ -281,6 +269,30 @@ pub fn sideband_harmonics_kept(
         })
         .collect();
     all.into_iter().collect()
+}
+
+/// `alpha_j(w, V)`, `|j| <= M` (index `j + M`), m/N, at `w` (rad/s, any
+/// sign): from `table` (of `2M + 1` harmonics) where its range holds
+/// `|w|` (`alpha_j(-W) = conj(alpha_{-j}(W))`), else one quadrature.
+fn harmonics_at(
+    pt: &dyn PeriodicTrack,
+    table: Option<&HarmonicsTable>,
+    w: f64,
+    v: f64,
+    m: usize,
+) -> Result<Vec<Complex64>, Error> {
+    let aw = w.abs();
+    match table {
+        Some(t) if t.range().0 <= aw && aw <= t.range().1 => {
+            let a = t.evaluate(aw)?;
+            Ok(if w < 0.0 {
+                (0..=2 * m).map(|i| a[2 * m - i].conj()).collect()
+            } else {
+                a
+            })
+        }
+        _ => pt.receptance_harmonics(w, v, m),
+    }
 }
 
 /// The matrix `alpha_w(Omega_m) delta_mn + alpha_{m-n}(Omega_n, V) + c_{m-n}`.
@@ -452,13 +464,7 @@ pub fn balance_harmonics(
     let table = table.filter(|t| t.len() == 2 * m + 1);
     let all: Vec<Result<Vec<Complex64>, Error>> = (0..=p)
         .into_par_iter()
-        .map(|n| {
-            let w = n as f64 * omega_l;
-            match table {
-                Some(t) if t.range().0 <= w && w <= t.range().1 => t.evaluate(w),
-                _ => pt.receptance_harmonics(w, v, m),
-            }
-        })
+        .map(|n| harmonics_at(pt, table, n as f64 * omega_l, v, m))
         .collect();
     all.into_iter().collect()
 }
