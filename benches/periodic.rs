@@ -7,6 +7,8 @@
 //!   default 84 m/s, 30 um / 80 mm, `solver.track_harmonics = 8` (kernels of
 //!   every harmonic, plans, the march to its steady state, the smooth-rail
 //!   march of the parametric state, the sideband model);
+//! - `periodic/run_84/slab_discrete_m8_same_step`: the same run with its
+//!   time step and its marched duration set (no staged automatic duration);
 //! - `periodic/run_84/slab_same_step`: the continuous `slab` run at the
 //!   discrete run's time step and duration (the ratio's denominator);
 //! - `periodic/kernels_m8_84/{table,per_frequency,grid}`: the moving-contact
@@ -37,6 +39,13 @@ fn bench_periodic(c: &mut Criterion) {
     let discrete = wheelrail::time_domain::run(&sys, &settings).expect("run");
     let (dt, duration) = (discrete.summary.time_step_s, discrete.summary.duration_s);
 
+    // the same run at its marched duration set explicitly (no staged first
+    // stage: the target's "same time step and duration")
+    let mut same = cfg.clone();
+    same.solver.time_step_s = Some(dt);
+    same.solver.duration_s = Some(duration);
+    let same_settings = RunSettings::from_config(&same);
+
     let mut slab = Config::preset("slab").expect("preset");
     slab.solver.time_step_s = Some(dt);
     slab.solver.duration_s = Some(duration);
@@ -48,6 +57,9 @@ fn bench_periodic(c: &mut Criterion) {
     group.measurement_time(Duration::from_secs(20));
     group.bench_function("run_84/slab_discrete_m8", |b| {
         b.iter(|| black_box(wheelrail::time_domain::run(&sys, &settings).expect("run")))
+    });
+    group.bench_function("run_84/slab_discrete_m8_same_step", |b| {
+        b.iter(|| black_box(wheelrail::time_domain::run(&sys, &same_settings).expect("run")))
     });
     group.bench_function("run_84/slab_same_step", |b| {
         b.iter(|| black_box(wheelrail::time_domain::run(&slab_sys, &slab_settings).expect("run")))
