@@ -254,7 +254,6 @@ pub fn sideband_harmonics_kept(
     table: Option<&HarmonicsTable>,
 ) -> Result<Vec<Vec<Complex64>>, Error> {
     let omega_l = 2.0 * PI * v / pt.spacing_m();
-    let table = table.filter(|t| t.len() == 2 * m + 1);
     let (pi, mi) = (p as i64, m as i64);
     let kept = mi.min(2 * pi);
     let all: Vec<Result<Vec<Complex64>, Error>> = (-pi..=pi)
@@ -272,8 +271,8 @@ pub fn sideband_harmonics_kept(
 }
 
 /// `alpha_j(w, V)`, `|j| <= M` (index `j + M`), m/N, at `w` (rad/s, any
-/// sign): from `table` (of `2M + 1` harmonics) where its range holds
-/// `|w|` (`alpha_j(-W) = conj(alpha_{-j}(W))`), else one quadrature.
+/// sign): from `table` where it holds `2M + 1` harmonics and its range
+/// holds `|w|` (`alpha_j(-W) = conj(alpha_{-j}(W))`), else one quadrature.
 fn harmonics_at(
     pt: &dyn PeriodicTrack,
     table: Option<&HarmonicsTable>,
@@ -282,7 +281,7 @@ fn harmonics_at(
     m: usize,
 ) -> Result<Vec<Complex64>, Error> {
     let aw = w.abs();
-    match table {
+    match table.filter(|t| t.len() == 2 * m + 1) {
         Some(t) if t.range().0 <= aw && aw <= t.range().1 => {
             let a = t.evaluate(aw)?;
             Ok(if w < 0.0 {
@@ -461,7 +460,6 @@ pub fn balance_harmonics(
     table: Option<&HarmonicsTable>,
 ) -> Result<Vec<Vec<Complex64>>, Error> {
     let omega_l = 2.0 * PI * v / pt.spacing_m();
-    let table = table.filter(|t| t.len() == 2 * m + 1);
     let all: Vec<Result<Vec<Complex64>, Error>> = (0..=p)
         .into_par_iter()
         .map(|n| harmonics_at(pt, table, n as f64 * omega_l, v, m))
