@@ -400,6 +400,15 @@ fn periodic_folding_adapts_on_a_timoshenko_rail() {
 /// harmonics are far below its tolerance).
 const BALANCE_TABLE_REL: f64 = 1e-5;
 
+/// `slab-discrete` at 84 m/s and the kernels of `M = 4` harmonics (with
+/// their exact-band table): the system, the kernels, `V` (m/s) and `M`.
+fn table_case() -> (System, PeriodicGreen, f64, usize) {
+    let sys = System::from_config(&Config::preset("slab-discrete").unwrap()).unwrap();
+    let (v, dt, n, m) = (84.0, 2e-5, 20_000, 4);
+    let g = PeriodicGreen::new(sys.track(), v, dt, n, m, &GreenOptions::default()).unwrap();
+    (sys, g, v, m)
+}
+
 /// The harmonic balance of the parametric state takes its harmonics from
 /// `PeriodicGreen::harmonics_table` where it covers them and agrees with
 /// the balance from quadratures within [`BALANCE_TABLE_REL`]; a table of
@@ -407,10 +416,8 @@ const BALANCE_TABLE_REL: f64 = 1e-5;
 #[test]
 fn balance_from_the_kernels_table_agrees_with_the_quadratures() {
     use wheelrail::frequency::sidebands::{balance_compliance, balance_compliance_with};
-    let sys = System::from_config(&Config::preset("slab-discrete").unwrap()).unwrap();
+    let (sys, g, v, m) = table_case();
     let pt = sys.track().periodic().unwrap();
-    let (v, dt, n, m) = (84.0, 2e-5, 20_000, 4);
-    let g = PeriodicGreen::new(sys.track(), v, dt, n, m, &GreenOptions::default()).unwrap();
     let table = g
         .harmonics_table()
         .expect("the default evaluation builds the table");
@@ -446,10 +453,8 @@ const HARMONIC_QUADRATURE_REL: f64 = 1e-5;
 #[test]
 fn kept_sideband_harmonics_from_the_table_agree_with_the_quadratures() {
     use wheelrail::frequency::sidebands::{sideband_harmonics, sideband_harmonics_kept};
-    let sys = System::from_config(&Config::preset("slab-discrete").unwrap()).unwrap();
+    let (sys, g, v, m) = table_case();
     let pt = sys.track().periodic().unwrap();
-    let (v, dt, n, m) = (84.0, 2e-5, 20_000, 4);
-    let g = PeriodicGreen::new(sys.track(), v, dt, n, m, &GreenOptions::default()).unwrap();
     let table = g.harmonics_table().unwrap();
     for f_hz in [1000.0, 300.0] {
         let omega = 2.0 * PI * f_hz;
