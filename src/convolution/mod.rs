@@ -259,7 +259,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// The spectrum of a completed sub-block of `L = block.len()` inputs zero-padded to `2L`,
 /// by `forward` (length `2L`), into split storage `x_re`, `x_im` (`L + 1` values each);
 /// `buf` (`2L`), `spec` (`L + 1`) and `scratch` are work space.
-#[inline]
+#[inline(always)]
 fn sub_block_spectrum(
     forward: &dyn RealToComplex<f64>,
     block: &[f64],
@@ -283,7 +283,7 @@ fn sub_block_spectrum(
 /// Moves a finished accumulator (split storage `t_re`, `t_im`, `L + 1` values, cleared) into
 /// `spec` and transforms it back by `inverse` (length `2L`) into `out` (`2L` values); the DC
 /// and Nyquist bins of a real signal are made real.
-#[inline]
+#[inline(always)]
 fn accumulator_to_time(
     inverse: &dyn ComplexToReal<f64>,
     t_re: &mut [f64],
@@ -304,7 +304,7 @@ fn accumulator_to_time(
 }
 
 /// `t += x * g` elementwise for complex numbers in split (real, imaginary) storage.
-#[inline]
+#[inline(always)]
 fn multiply_accumulate(
     t_re: &mut [f64],
     t_im: &mut [f64],

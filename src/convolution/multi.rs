@@ -392,6 +392,7 @@ impl<'a> MultiConvolution<'a> {
     /// `(a + 1) L < N`): transform it once, and per long kernel accumulate `X_a G_{l,d}` into
     /// the later siblings `b = a + d` of the same parent that start before `N` and move the
     /// finished accumulator of sub-block `a + 1` into its `future[(a+1)L .. (a+2)L)`.
+    #[inline(always)]
     fn complete_sub_block(&mut self, li: usize, a: usize) -> Result<(), ConvolutionError> {
         let plan = self.plan;
         let shape = &plan.shape()[li];
@@ -475,6 +476,7 @@ impl<'a> MultiConvolution<'a> {
     /// `h_k[n]` for `n = len`: the far field plus the in-block sums, those of the long kernels
     /// as one matrix-vector product (per kernel the four partial sums and the tail of
     /// [`dot`], in its order).
+    #[inline(always)]
     fn evaluate_histories(&mut self) {
         let plan = self.plan;
         let n = self.len;
@@ -542,8 +544,42 @@ impl MultiCausalConvolution for MultiConvolution<'_> {
     }
 
     /// Stores `q[n]`, does the FFT work of the sub-blocks `n + 1` ends and evaluates the
-    /// histories of step `n + 1`. No allocation.
+    /// histories of step `n + 1`. No allocation. Runs compiled for the widest instruction set
+    /// the CPU has ([`crate::math::simd::dispatch`]: the same results bit for bit).
     fn push(&mut self, q: f64) -> Result<(), ConvolutionError> {
+        /// The arguments, run by [`crate::math::simd::dispatch`].
+        struct Push<'e, 'p>(&'e mut MultiConvolution<'p>, f64);
+        impl pulp::WithSimd for Push<'_, '_> {
+            type Output = Result<(), ConvolutionError>;
+            #[inline(always)]
+            fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+                self.0.push_body(self.1)
+            }
+        }
+        crate::math::simd::dispatch(Push(self, q))
+    }
+
+    fn len(&self) -> usize {
+        self.len
+    }
+
+    fn reset(&mut self) {
+        self.len = 0;
+        self.q.fill(0.0);
+        self.future.fill(0.0);
+        for a in self.acc_re.iter_mut().chain(self.acc_im.iter_mut()) {
+            for k in a {
+                k.fill(0.0);
+            }
+        }
+        self.evaluate_histories();
+    }
+}
+
+impl MultiConvolution<'_> {
+    /// [`MultiCausalConvolution::push`]'s work, inlined into its dispatch.
+    #[inline(always)]
+    fn push_body(&mut self, q: f64) -> Result<(), ConvolutionError> {
         let n = self.len;
         let capacity = self.plan.capacity;
         if n >= capacity {
@@ -563,21 +599,5 @@ impl MultiCausalConvolution for MultiConvolution<'_> {
         }
         self.evaluate_histories();
         Ok(())
-    }
-
-    fn len(&self) -> usize {
-        self.len
-    }
-
-    fn reset(&mut self) {
-        self.len = 0;
-        self.q.fill(0.0);
-        self.future.fill(0.0);
-        for a in self.acc_re.iter_mut().chain(self.acc_im.iter_mut()) {
-            for k in a {
-                k.fill(0.0);
-            }
-        }
-        self.evaluate_histories();
     }
 }

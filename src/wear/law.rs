@@ -456,15 +456,19 @@ pub fn bessel_j1(x: f64) -> f64 {
 /// Bessel function `J_n(x)` of integer order from Bessel's integral
 /// `(1/pi) int_0^pi cos(n t - x sin t) dt`, by the trapezoidal rule over the
 /// full period (exponentially convergent for this periodic analytic
-/// integrand: `n > |x| + 40` points reach machine precision).
+/// integrand: `n > |x| + 40` points reach machine precision). The sines
+/// and cosines are the inline [`crate::math::trig::sin_cos`] (within
+/// 4.5e-16 of the library's; the library calls were a tenth of the growth
+/// map on slab-discrete).
 pub fn bessel_j(order: u32, x: f64) -> f64 {
+    use crate::math::trig::sin_cos;
     let n = (2.0 * x.abs()).clamp(64.0, 1e6) as usize + 40;
     let h = 2.0 * PI / n as f64;
     let m = f64::from(order);
     let mut s = 0.0;
     for i in 0..n {
         let t = h * i as f64;
-        s += (m * t - x * t.sin()).cos();
+        s += sin_cos(m * t - x * sin_cos(t).0).1;
     }
     s / n as f64
 }

@@ -45,7 +45,7 @@ use std::f64::consts::PI;
 use num_complex::Complex64;
 
 use super::lattice::{cdiv, csqrt, lattice_regular, Flexibility, SERIES_RADIUS};
-use super::quadrature::{integrate_pieces, partition, split_at, Kind, Partition};
+use super::quadrature::{integrate_pieces, partition, split_at, Kind, Partition, VecIntegrand};
 use super::tail::Tail;
 use super::{names, DiscreteTrack};
 use crate::error::{Error, ParameterError};
@@ -112,6 +112,7 @@ struct AtFrequency {
 }
 
 impl AtFrequency {
+    #[inline(always)]
     fn new(track: &DiscreteTrack, w: f64) -> Self {
         let p = &track.p;
         let l = p.spacing_m;
@@ -168,7 +169,7 @@ impl AtFrequency {
 
     /// `S0'(k, w)` at `v = k L`, the regular part of the lattice sum
     /// `S0 = S0' + H0(k, w) / L` (see [`lattice_regular`]).
-    #[inline]
+    #[inline(always)]
     fn lattice_regular_sum(&self, v: f64) -> Complex64 {
         let series = v.abs() < SERIES_RADIUS;
         let cv = sin_cos(v).1;
@@ -336,8 +337,54 @@ fn check_arguments(track: &DiscreteTrack, v: f64, m: usize) -> Result<(), Error>
 /// [`check_arguments`]), starting from the break points or, when given,
 /// from `start` (a converged partition of a neighbouring frequency at the
 /// same `V` and `M`; the break at `w = 0` is added to it); also returns
-/// the converged partition.
+/// the converged partition. The quadrature runs compiled for the widest
+/// instruction set the CPU has ([`crate::math::simd::dispatch`]: the same
+/// results bit for bit).
 fn harmonics_from(
+    track: &DiscreteTrack,
+    omega: f64,
+    v: f64,
+    m: usize,
+    opts: &HarmonicsOptions,
+    start: Option<&Partition>,
+) -> Result<(Harmonics, Partition), Error> {
+    /// The arguments, run by [`crate::math::simd::dispatch`].
+    struct Job<'a> {
+        track: &'a DiscreteTrack,
+        omega: f64,
+        v: f64,
+        m: usize,
+        opts: &'a HarmonicsOptions,
+        start: Option<&'a Partition>,
+    }
+    impl pulp::WithSimd for Job<'_> {
+        type Output = Result<(Harmonics, Partition), Error>;
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+            let Job {
+                track,
+                omega,
+                v,
+                m,
+                opts,
+                start,
+            } = self;
+            harmonics_from_body(track, omega, v, m, opts, start)
+        }
+    }
+    crate::math::simd::dispatch(Job {
+        track,
+        omega,
+        v,
+        m,
+        opts,
+        start,
+    })
+}
+
+/// [`harmonics_from`]'s work, inlined into its dispatch.
+#[inline(always)]
+fn harmonics_from_body(
     track: &DiscreteTrack,
     omega: f64,
     v: f64,
@@ -377,47 +424,20 @@ fn harmonics_from(
         }
     };
     let inv2pi = 1.0 / (2.0 * PI);
-    let clamp = |w: f64| {
-        if w.abs() < W_MIN {
-            if w < 0.0 {
-                -W_MIN
-            } else {
-                W_MIN
-            }
-        } else {
-            w
-        }
-    };
     // at V = 0 the frequency, so everything but the lattice sum, is fixed
-    let fixed = (v == 0.0).then(|| AtFrequency::new(track, clamp(omega)));
+    let fixed = (v == 0.0).then(|| AtFrequency::new(track, clamp_frequency(omega)));
     // the rail's own decay (k^-2 Timoshenko, k^-4 Euler-Bernoulli),
     // integrated over the tails in closed form
     let tail = Tail::new(track, omega, v, kmax);
-    let integrand = |k: f64, out: &mut [Complex64]| {
-        let own;
-        let at = match &fixed {
-            Some(f) => f,
-            None => {
-                own = AtFrequency::new(track, clamp(omega + k * v));
-                &own
-            }
-        };
-        let s0r = at.lattice_regular_sum(k * l);
-        let ks = at.ks;
-        let flex = &at.flex;
-        let h0 = flex.at(k);
-        let num = ONE + ks * s0r;
-        let den = num + ks * h0 / l;
-        let rden = cdiv(Complex64::new(inv2pi, 0.0), den);
-        let common = -ks * h0 / l * rden;
-        // p = -M..M: the shifted wavenumbers k - p g (one branch-free,
-        // vectorised loop; p = 0 then overwritten)
-        flex.shifted(common, k, m as f64, g, out);
-        out[m] = h0 * num * rden;
-        // only the mapped tails reach beyond the outermost zone edges
-        if k.abs() > kmax {
-            out[m] -= inv2pi * tail.leading(k);
-        }
+    let integrand = Integrand {
+        track,
+        omega,
+        v,
+        m,
+        g,
+        kmax,
+        fixed,
+        tail: &tail,
     };
     let (r, part) = integrate_pieces(
         integrand,
@@ -438,6 +458,69 @@ fn harmonics_from(
         },
         part,
     ))
+}
+
+/// `w` (rad/s) moved out to `+-W_MIN` if it is closer to 0.
+#[inline(always)]
+fn clamp_frequency(w: f64) -> f64 {
+    if w.abs() < W_MIN {
+        if w < 0.0 {
+            -W_MIN
+        } else {
+            W_MIN
+        }
+    } else {
+        w
+    }
+}
+
+/// The integrand of the harmonics at `Omega` (rad/s) and `V` (m/s) over the
+/// wavenumber `k` (1/m): `out[p + M]`, `p = -M..M` (m^2/N, with the
+/// `1/2pi`), the tails' leading term taken out beyond `kmax`.
+struct Integrand<'a> {
+    track: &'a DiscreteTrack,
+    omega: f64,
+    v: f64,
+    m: usize,
+    /// `2 pi / L`, 1/m.
+    g: f64,
+    /// The outermost zone edge, 1/m.
+    kmax: f64,
+    /// The frequency-only quantities at `V = 0`.
+    fixed: Option<AtFrequency>,
+    tail: &'a Tail,
+}
+
+impl VecIntegrand for Integrand<'_> {
+    #[inline(always)]
+    fn eval(&mut self, k: f64, out: &mut [Complex64]) {
+        let inv2pi = 1.0 / (2.0 * PI);
+        let (l, m) = (self.track.p.spacing_m, self.m);
+        let own;
+        let at = match &self.fixed {
+            Some(f) => f,
+            None => {
+                own = AtFrequency::new(self.track, clamp_frequency(self.omega + k * self.v));
+                &own
+            }
+        };
+        let s0r = at.lattice_regular_sum(k * l);
+        let ks = at.ks;
+        let flex = &at.flex;
+        let h0 = flex.at(k);
+        let num = ONE + ks * s0r;
+        let den = num + ks * h0 / l;
+        let rden = cdiv(Complex64::new(inv2pi, 0.0), den);
+        let common = -ks * h0 / l * rden;
+        // p = -M..M: the shifted wavenumbers k - p g (one branch-free,
+        // vectorised loop; p = 0 then overwritten)
+        flex.shifted(common, k, m as f64, self.g, out);
+        out[m] = h0 * num * rden;
+        // only the mapped tails reach beyond the outermost zone edges
+        if k.abs() > self.kmax {
+            out[m] -= inv2pi * self.tail.leading(k);
+        }
+    }
 }
 
 /// Equal parts into which the starting pieces of the zones `|n| <= M` are

@@ -76,6 +76,7 @@ pub(super) struct Flexibility {
 
 impl Flexibility {
     /// At the real frequency `w` (rad/s).
+    #[inline(always)]
     pub(super) fn new(rail: &crate::track::rail::RailBeam, w: f64) -> Self {
         let d = Complex64::new(1.0, w * rail.damping_time_s);
         let ei = rail.bending_stiffness_n_m2 * d;
@@ -104,7 +105,7 @@ impl Flexibility {
     /// `out[i] = c H0(k - (i - m) g)` for every `i`: the arithmetic of
     /// `c * self.at(k - (i - m) g)` (bit for bit) on real and imaginary
     /// parts, in a loop without branches that the compiler vectorises.
-    #[inline]
+    #[inline(always)]
     pub(super) fn shifted(&self, c: Complex64, k: f64, m: f64, g: f64, out: &mut [Complex64]) {
         let [a0, a1, a2] = self.a;
         let [b0, b1] = self.b;
@@ -120,7 +121,7 @@ impl Flexibility {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub(super) fn at(&self, k: f64) -> Complex64 {
         let s = k * k;
         cdiv(
@@ -132,7 +133,7 @@ impl Flexibility {
 
 /// `a / b` with one real division (the same unscaled `|b|^2` as
 /// [`Complex64`]'s division; the magnitudes here stay far from overflow).
-#[inline]
+#[inline(always)]
 pub(super) fn cdiv(a: Complex64, b: Complex64) -> Complex64 {
     let r = 1.0 / b.norm_sqr();
     Complex64::new(

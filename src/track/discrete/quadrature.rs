@@ -50,7 +50,7 @@ pub(crate) enum Kind {
 
 impl Kind {
     /// The abscissa and the Jacobian at the piece variable `s`.
-    #[inline]
+    #[inline(always)]
     fn map(self, s: f64, (lo, hi): (f64, f64)) -> (f64, f64) {
         match self {
             Kind::Plain => (s, 1.0),
@@ -103,9 +103,19 @@ pub(crate) fn split_at(part: &mut Partition, x: f64) {
     }
 }
 
+/// A vector integrand: `eval(x, out)` writes the `n` components at `x`.
+/// A trait rather than a closure so that its body is inlined into the
+/// rule (with [`crate::math::simd::dispatch`], compiled for the wider
+/// instruction set: a closure's body stays a function of its own).
+pub(crate) trait VecIntegrand {
+    /// The components at `x` into `out`.
+    fn eval(&mut self, x: f64, out: &mut [Complex64]);
+}
+
 /// One Gauss-Kronrod rule on a piece; `buf`, `g` are scratch of length
 /// `n`.
-fn rule<F: FnMut(f64, &mut [Complex64])>(
+#[inline(always)]
+fn rule<F: VecIntegrand>(
     table: &Rule,
     f: &mut F,
     ends: (f64, f64),
@@ -133,7 +143,7 @@ fn rule<F: FnMut(f64, &mut [Complex64])>(
         };
         for &s in pts {
             let (x, jac) = kind.map(s, ends);
-            f(x, buf);
+            f.eval(x, buf);
             let wk = table.wgk[i] * jac;
             for p in 0..n {
                 k[p] += wk * buf[p];
@@ -184,7 +194,10 @@ fn rule<F: FnMut(f64, &mut [Complex64])>(
 /// `x = ends.1 + s / (1 - s)`, `x = ends.0 - s / (1 - s)`, `0 < s < 1`),
 /// bisecting the piece of largest error until the summed error is below
 /// `max(abs_tol, rel_tol max_p |I_p|)`; also returns the final partition.
-pub(crate) fn integrate_pieces<F: FnMut(f64, &mut [Complex64])>(
+/// Inlined into its caller (the harmonics' dispatch,
+/// [`crate::math::simd::dispatch`]).
+#[inline(always)]
+pub(crate) fn integrate_pieces<F: VecIntegrand>(
     mut f: F,
     n: usize,
     ends: (f64, f64),

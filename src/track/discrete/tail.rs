@@ -58,7 +58,7 @@ impl Tail {
     }
 
     /// `H_inf(k)`, m^2/N.
-    #[inline]
+    #[inline(always)]
     pub(super) fn leading(&self, k: f64) -> Complex64 {
         cdiv(ONE, k.powi(self.n) * (self.a + self.b * k))
     }
