@@ -453,31 +453,25 @@ pub fn bessel_j1(x: f64) -> f64 {
     bessel_j(1, x)
 }
 
-/// Bessel function `J_n(x)` of integer order from Bessel's integral
-/// `(1/pi) int_0^pi cos(n t - x sin t) dt`, by the trapezoidal rule over the
-/// full period (exponentially convergent for this periodic analytic
-/// integrand: `n > |x| + 40` points reach machine precision). The sines
-/// and cosines are the inline [`crate::math::trig::sin_cos`] (within
-/// 4.5e-16 of the library's; the library calls were a tenth of the growth
-/// map on slab-discrete).
+/// Bessel function `J_n(x)` of integer order: the `libm` crate's `j0`,
+/// `j1` and `jn` (FreeBSD msun's rational approximations and recurrences;
+/// the tests check them against Bessel's integral by the trapezoidal rule
+/// and tabulated values). Bessel's integral itself, which this replaced,
+/// was a tenth of the growth map on slab-discrete.
 pub fn bessel_j(order: u32, x: f64) -> f64 {
-    use crate::math::trig::sin_cos;
-    let n = (2.0 * x.abs()).clamp(64.0, 1e6) as usize + 40;
-    let h = 2.0 * PI / n as f64;
-    let m = f64::from(order);
-    let mut s = 0.0;
-    for i in 0..n {
-        let t = h * i as f64;
-        s += sin_cos(m * t - x * sin_cos(t).0).1;
+    match order {
+        0 => libm::j0(x),
+        1 => libm::j1(x),
+        n => libm::jn(n.min(i32::MAX as u32) as i32, x),
     }
-    s / n as f64
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// The trapezoidal Bessel integral is exact to rounding.
+    /// `libm`'s Bessel functions and the trapezoidal Bessel integral are
+    /// both exact to a few rounding errors of `|J_n| <= 1`.
     const BESSEL_TOL: f64 = 1e-14;
     /// The semi-axes of elliptic Hertz theory reproduce the Hertz constant
     /// of `contact::hertz_constant` to the eccentricity solve's accuracy.
@@ -503,6 +497,36 @@ mod tests {
         SlipLaw::VermeulenJohnson {
             c11: 4.3,
             shear_modulus_pa: 210e9 / 2.6,
+        }
+    }
+
+    /// `J_n(x)` from Bessel's integral `(1/pi) int_0^pi cos(n t - x sin t)
+    /// dt` by the trapezoidal rule over the full period (exponentially
+    /// convergent for this periodic analytic integrand: `n > |x| + 40`
+    /// points reach rounding): the independent check of [`bessel_j`].
+    fn bessel_trapezoid(order: u32, x: f64) -> f64 {
+        let n = (2.0 * x.abs()).clamp(64.0, 1e6) as usize + 40;
+        let h = 2.0 * PI / n as f64;
+        let m = f64::from(order);
+        let s: f64 = (0..n)
+            .map(|i| {
+                let t = h * i as f64;
+                (m * t - x * t.sin()).cos()
+            })
+            .sum();
+        s / n as f64
+    }
+
+    #[test]
+    fn bessel_matches_bessels_integral() {
+        // x up to 4 covers the wear filters' k a (k <= 2 pi / 10 mm,
+        // a <= 6.4 mm); beyond, up to 40
+        for order in 0..=3 {
+            for i in 0..=400 {
+                let x = -40.0 + 0.2 * i as f64;
+                let (a, b) = (bessel_j(order, x), bessel_trapezoid(order, x));
+                assert!((a - b).abs() < BESSEL_TOL, "J_{order}({x}): {a} vs {b}");
+            }
         }
     }
 
