@@ -111,6 +111,54 @@ pub fn fourier_fit(
 /// [`fourier_fit`]).
 pub type Fit = (f64, Vec<Complex64>);
 
+/// The sums of the normal equations of [`fourier_fit_many`] over the
+/// samples: the upper triangle of `A^T A` (row-major, `nb x nb`) and
+/// `A^T y` of every signal (`nb` each), accumulated sample by sample in
+/// the samples' order (over contiguous rows, compiled for the widest
+/// instruction set the CPU has, [`crate::math::simd::dispatch`]: the same
+/// sums bit for bit).
+struct NormalSums<'a> {
+    t: &'a [f64],
+    ys: &'a [&'a [f64]],
+    omega: f64,
+    harmonics: usize,
+}
+
+impl pulp::WithSimd for NormalSums<'_> {
+    type Output = (Vec<f64>, Vec<f64>);
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+        let NormalSums {
+            t,
+            ys,
+            omega,
+            harmonics,
+        } = self;
+        let nb = 1 + 2 * harmonics;
+        let mut upper = vec![0.0; nb * nb];
+        let mut sums = vec![0.0; nb * ys.len()];
+        let mut row = vec![0.0; nb];
+        for (i, &ti) in t.iter().enumerate() {
+            row[0] = 1.0;
+            for k in 1..=harmonics {
+                let (s, c) = (k as f64 * omega * ti).sin_cos();
+                row[2 * k - 1] = c;
+                row[2 * k] = s;
+            }
+            for a in 0..nb {
+                let ra = row[a];
+                for (sum, y) in sums.chunks_exact_mut(nb).zip(ys) {
+                    sum[a] += ra * y[i];
+                }
+                for (x, rb) in upper[a * nb + a..(a + 1) * nb].iter_mut().zip(&row[a..]) {
+                    *x += ra * rb;
+                }
+            }
+        }
+        (upper, sums)
+    }
+}
+
 /// [`fourier_fit`] of several signals sampled at the same times `t`: the
 /// basis and its normal matrix are built and factored once (each signal's
 /// fit is the one [`fourier_fit`] returns, to the bit).
@@ -126,30 +174,24 @@ pub fn fourier_fit_many(
 ) -> Result<Vec<Fit>, (usize, NumericalError)> {
     let nb = 1 + 2 * harmonics;
     let samples = ys.iter().fold(t.len(), |n, y| n.min(y.len()));
+    let (upper, sums) = crate::math::simd::dispatch(NormalSums {
+        t: &t[..samples],
+        ys,
+        omega,
+        harmonics,
+    });
     let mut ata = nalgebra::DMatrix::<f64>::zeros(nb, nb);
-    let mut atys = vec![nalgebra::DVector::<f64>::zeros(nb); ys.len()];
-    let mut row = vec![0.0; nb];
-    for (i, &ti) in t.iter().enumerate().take(samples) {
-        row[0] = 1.0;
-        for k in 1..=harmonics {
-            let (s, c) = (k as f64 * omega * ti).sin_cos();
-            row[2 * k - 1] = c;
-            row[2 * k] = s;
-        }
-        for a in 0..nb {
-            for (aty, y) in atys.iter_mut().zip(ys) {
-                aty[a] += row[a] * y[i];
-            }
-            for b in a..nb {
-                ata[(a, b)] += row[a] * row[b];
-            }
-        }
-    }
     for a in 0..nb {
-        for b in 0..a {
-            ata[(a, b)] = ata[(b, a)];
+        for b in a..nb {
+            let x = upper[a * nb + b];
+            ata[(a, b)] = x;
+            ata[(b, a)] = x;
         }
     }
+    let atys: Vec<nalgebra::DVector<f64>> = sums
+        .chunks_exact(nb)
+        .map(nalgebra::DVector::from_column_slice)
+        .collect();
     let failed = |why: String| {
         (0, NumericalError::CheckFailed {
             what: "least-squares Fourier fit",
