@@ -621,6 +621,29 @@ pub fn transient_stats(q: &[f64], dt: f64) -> TransientStats {
 mod tests {
     use super::*;
 
+    /// The dispatched normal sums of the Fourier fit (AVX2 on a CPU that
+    /// has it) against the same code run on pulp's scalar level: the same
+    /// sums, bit for bit.
+    #[test]
+    fn dispatched_normal_sums_are_bit_identical_to_the_baseline() {
+        use pulp::WithSimd;
+        let t: Vec<f64> = (0..3001).map(|i| i as f64 * 7.4e-6).collect();
+        let y1: Vec<f64> = t.iter().map(|&x| 7e4 + 300.0 * (2e3 * x).sin()).collect();
+        let y2: Vec<f64> = t.iter().map(|&x| (5e3 * x).cos() * x).collect();
+        let ys: [&[f64]; 2] = [&y1, &y2];
+        let job = || NormalSums {
+            t: &t,
+            ys: &ys,
+            omega: 1e3,
+            harmonics: 12,
+        };
+        let (ua, sa) = crate::math::simd::dispatch(job());
+        let (ub, sb) = job().with_simd(pulp::Scalar::new());
+        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&ua), bits(&ub));
+        assert_eq!(bits(&sa), bits(&sb));
+    }
+
     #[test]
     fn quartic_refines_a_sampled_cosine_peak() {
         // 40 samples per period, peak between samples

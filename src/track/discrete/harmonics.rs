@@ -595,6 +595,31 @@ fn break_points(track: &DiscreteTrack, omega: f64, v: f64, m: usize) -> Vec<f64>
 #[cfg(test)]
 pub(super) mod tests {
     use super::*;
+
+    /// The dispatched quadrature ([`crate::math::simd::dispatch`], AVX2 on
+    /// a CPU that has it) against its body compiled for the baseline: the
+    /// same harmonics, error estimate and evaluations, bit for bit, on both
+    /// rails and supports, at rest and moving, both signs of `Omega`.
+    #[test]
+    fn dispatched_harmonics_are_bit_identical_to_the_baseline() {
+        let opts = HarmonicsOptions::default();
+        for (name, track) in presets() {
+            for (f, v) in [(300.0, 84.0), (-1200.0, 40.0), (950.0, 0.0)] {
+                let w = 2.0 * PI * f;
+                let (a, pa) = harmonics_from(&track, w, v, 4, &opts, None).unwrap();
+                let (b, pb) = harmonics_from_body(&track, w, v, 4, &opts, None).unwrap();
+                let bits = |h: &Harmonics| -> Vec<u64> {
+                    h.values
+                        .iter()
+                        .flat_map(|c| [c.re.to_bits(), c.im.to_bits()])
+                        .chain([h.error_estimate.to_bits(), h.evaluations as u64])
+                        .collect()
+                };
+                assert_eq!(bits(&a), bits(&b), "{name} at {f} Hz, {v} m/s");
+                assert_eq!(pa, pb, "{name} at {f} Hz, {v} m/s: partitions");
+            }
+        }
+    }
     use crate::track::discrete::{DiscreteTrackParams, SupportMass};
     use crate::track::rail::RailBeam;
 
