@@ -1,16 +1,19 @@
 //! Runtime choice of the instruction set for the hot loops (the discrete
-//! track's harmonics quadrature, the multi-kernel convolution).
+//! track's harmonics quadrature, the multi-kernel convolution's `push`, the
+//! normal sums of the steady-state Fourier fit).
 //!
-//! [`dispatch`] runs a closure compiled for x86-64-v3 (AVX2) when the CPU
-//! has it, else for the baseline the crate is built for (pulp's runtime
-//! detection; other architectures take their own best level or the
-//! baseline). The code inlined into the closure is the same Rust either
-//! way: the wider registers only change how independent operations are
-//! packed, and Rust never contracts a multiply and an add into a fused
+//! [`dispatch`] runs a job (a [`pulp::WithSimd`]) compiled for x86-64-v3
+//! (AVX2) when the CPU has it, else for the baseline the crate is built for
+//! (pulp's runtime detection; other architectures take their own best
+//! level or the baseline). The code inlined into the job is the same Rust
+//! either way: the wider registers only change how independent operations
+//! are packed, and Rust never contracts a multiply and an add into a fused
 //! multiply-add, so every result is the same bit for bit on every CPU
-//! (tests: `dispatch_is_bit_identical_to_the_baseline` here, and the
-//! harmonics' and convolutions' own tests run on whichever path the CPU
-//! takes).
+//! (tests: `dispatch_is_bit_identical_to_the_baseline` here,
+//! `dispatched_harmonics_are_bit_identical_to_the_baseline`,
+//! `dispatched_normal_sums_are_bit_identical_to_the_baseline`, and
+//! tests/convolution_multi.rs, where the dispatched multi-kernel engine
+//! matches one baseline engine per kernel bit for bit).
 
 /// Runs `op` (its [`pulp::WithSimd::with_simd`], which must be
 /// `#[inline(always)]`, as must the hot functions it calls) compiled for the

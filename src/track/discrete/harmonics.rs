@@ -348,38 +348,24 @@ fn harmonics_from(
     opts: &HarmonicsOptions,
     start: Option<&Partition>,
 ) -> Result<(Harmonics, Partition), Error> {
-    /// The arguments, run by [`crate::math::simd::dispatch`].
-    struct Job<'a> {
-        track: &'a DiscreteTrack,
-        omega: f64,
-        v: f64,
-        m: usize,
-        opts: &'a HarmonicsOptions,
-        start: Option<&'a Partition>,
-    }
+    /// The arguments, in order, run by [`crate::math::simd::dispatch`].
+    struct Job<'a>(
+        &'a DiscreteTrack,
+        f64,
+        f64,
+        usize,
+        &'a HarmonicsOptions,
+        Option<&'a Partition>,
+    );
     impl pulp::WithSimd for Job<'_> {
         type Output = Result<(Harmonics, Partition), Error>;
         #[inline(always)]
         fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
-            let Job {
-                track,
-                omega,
-                v,
-                m,
-                opts,
-                start,
-            } = self;
+            let Job(track, omega, v, m, opts, start) = self;
             harmonics_from_body(track, omega, v, m, opts, start)
         }
     }
-    crate::math::simd::dispatch(Job {
-        track,
-        omega,
-        v,
-        m,
-        opts,
-        start,
-    })
+    crate::math::simd::dispatch(Job(track, omega, v, m, opts, start))
 }
 
 /// [`harmonics_from`]'s work, inlined into its dispatch.
