@@ -112,6 +112,19 @@ struct AtFrequency {
 }
 
 impl AtFrequency {
+    /// Placeholder values (overwritten by [`Self::lanes`]).
+    const EMPTY: AtFrequency = AtFrequency {
+        flex: Flexibility {
+            a: [Complex64::new(0.0, 0.0); 3],
+            b: [Complex64::new(0.0, 0.0); 2],
+        },
+        u: [Complex64::new(0.0, 0.0); 2],
+        ia: [Complex64::new(0.0, 0.0); 2],
+        lam: [Complex64::new(0.0, 0.0); 2],
+        flip: [false; 2],
+        ks: Complex64::new(0.0, 0.0),
+    };
+
     #[inline(always)]
     fn new(track: &DiscreteTrack, w: f64) -> Self {
         let p = &track.p;
@@ -164,6 +177,72 @@ impl AtFrequency {
             lam,
             flip,
             ks: p.support_stiffness(Complex64::new(w, 0.0)),
+        }
+    }
+
+    /// [`Self::new`] at every frequency of `ws` (rad/s) into `out` (the
+    /// same values, bit for bit), in stages over the frequencies so that
+    /// the roots, square roots and divisions run side by side in vector
+    /// registers; the exponentials and the library's sines (beyond
+    /// `SIN_COS_MAX_ARG`) stay calls, in a stage of their own.
+    #[inline(always)]
+    fn lanes(track: &DiscreteTrack, ws: &[f64], out: &mut [AtFrequency]) {
+        const N: usize = super::quadrature::RULE_POINTS;
+        let p = &track.p;
+        let l = p.spacing_m;
+        let n = ws.len().min(N).min(out.len());
+        let zero = Complex64::new(0.0, 0.0);
+        let mut s = [[zero; 2]; N];
+        // stage 1: the flexibility and the roots s_j = k_j^2
+        for i in 0..n {
+            let flex = Flexibility::new(&p.rail, ws[i]);
+            let [c0, c1, c2] = flex.a;
+            s[i] = match p.rail.shear {
+                None => {
+                    let r = csqrt(-c0 / c2);
+                    [r, -r]
+                }
+                Some(_) => {
+                    let disc = csqrt(c1 * c1 - 4.0 * c2 * c0);
+                    let q = if (c1.conj() * disc).re >= 0.0 {
+                        -0.5 * (c1 + disc)
+                    } else {
+                        -0.5 * (c1 - disc)
+                    };
+                    [q / c2, c0 / q]
+                }
+            };
+            out[i].flex = flex;
+        }
+        // stage 2: the wavenumbers, amplitudes and branches
+        let mut uu = [[zero; 2]; N];
+        for i in 0..n {
+            let [_, c1, c2] = out[i].flex.a;
+            let [b0, b1] = out[i].flex.b;
+            for j in 0..2 {
+                let mut k = csqrt(s[i][j]);
+                let tiny2 = 1e-28 * k.norm_sqr();
+                let small = k.im * k.im <= tiny2;
+                if (k.im > 0.0 && !small) || (small && k.re < 0.0) {
+                    k = -k;
+                }
+                let k2 = k * k;
+                let b = b1 * k2 + b0;
+                let da = 4.0 * c2 * k2 * k + 2.0 * c1 * k;
+                out[i].ia[j] = cdiv(b, da);
+                let u = k * l;
+                out[i].u[j] = u;
+                out[i].flip[j] = u.im > 0.0;
+                uu[i][j] = if out[i].flip[j] { -u } else { u };
+            }
+            out[i].ks = p.support_stiffness(Complex64::new(ws[i], 0.0));
+        }
+        // stage 3: lambda_j = e^{Im uu} (cos Re uu - i sin Re uu)
+        for i in 0..n {
+            for j in 0..2 {
+                let (sn, cs) = sin_cos(uu[i][j].re);
+                out[i].lam[j] = uu[i][j].im.exp() * Complex64::new(cs, -sn);
+            }
         }
     }
 
@@ -477,19 +556,13 @@ struct Integrand<'a> {
     tail: &'a Tail,
 }
 
-impl VecIntegrand for Integrand<'_> {
+impl Integrand<'_> {
+    /// The components at `k` (1/m) with the frequency-only quantities `at`
+    /// of `w = Omega + k V`.
     #[inline(always)]
-    fn eval(&mut self, k: f64, out: &mut [Complex64]) {
+    fn eval_at(&self, k: f64, at: &AtFrequency, out: &mut [Complex64]) {
         let inv2pi = 1.0 / (2.0 * PI);
         let (l, m) = (self.track.p.spacing_m, self.m);
-        let own;
-        let at = match &self.fixed {
-            Some(f) => f,
-            None => {
-                own = AtFrequency::new(self.track, clamp_frequency(self.omega + k * self.v));
-                &own
-            }
-        };
         let s0r = at.lattice_regular_sum(k * l);
         let ks = at.ks;
         let flex = &at.flex;
@@ -505,6 +578,48 @@ impl VecIntegrand for Integrand<'_> {
         // only the mapped tails reach beyond the outermost zone edges
         if k.abs() > self.kmax {
             out[m] -= inv2pi * self.tail.leading(k);
+        }
+    }
+}
+
+impl VecIntegrand for Integrand<'_> {
+    #[inline(always)]
+    fn eval(&mut self, k: f64, out: &mut [Complex64]) {
+        match &self.fixed {
+            Some(f) => self.eval_at(k, f, out),
+            None => {
+                let at = AtFrequency::new(self.track, clamp_frequency(self.omega + k * self.v));
+                self.eval_at(k, &at, out)
+            }
+        }
+    }
+
+    /// At `V > 0` the frequency-only quantities of all the points first,
+    /// side by side ([`AtFrequency::lanes`]), then each point.
+    #[inline(always)]
+    fn eval_batch(&mut self, ks: &[f64], out: &mut [Complex64]) {
+        const N: usize = super::quadrature::RULE_POINTS;
+        let n = out.len() / ks.len().max(1);
+        if let Some(f) = &self.fixed {
+            for (&k, o) in ks.iter().zip(out.chunks_exact_mut(n)) {
+                self.eval_at(k, f, o);
+            }
+            return;
+        }
+        if ks.len() > N {
+            for (&k, o) in ks.iter().zip(out.chunks_exact_mut(n)) {
+                self.eval(k, o);
+            }
+            return;
+        }
+        let mut ws = [0.0; N];
+        for (w, &k) in ws.iter_mut().zip(ks) {
+            *w = clamp_frequency(self.omega + k * self.v);
+        }
+        let mut ats = [AtFrequency::EMPTY; N];
+        AtFrequency::lanes(self.track, &ws[..ks.len()], &mut ats);
+        for ((&k, at), o) in ks.iter().zip(&ats).zip(out.chunks_exact_mut(n)) {
+            self.eval_at(k, at, o);
         }
     }
 }

@@ -110,20 +110,34 @@ pub(crate) fn split_at(part: &mut Partition, x: f64) {
 pub(crate) trait VecIntegrand {
     /// The components at `x` into `out`.
     fn eval(&mut self, x: f64, out: &mut [Complex64]);
+
+    /// The components at every `xs[i]` into `out[i n..(i + 1) n]` (`n =
+    /// out.len() / xs.len()`): by default one [`Self::eval`] each; an
+    /// integrand may share work between the points (the same values).
+    #[inline(always)]
+    fn eval_batch(&mut self, xs: &[f64], out: &mut [Complex64]) {
+        let n = out.len() / xs.len().max(1);
+        for (&x, o) in xs.iter().zip(out.chunks_exact_mut(n)) {
+            self.eval(x, o);
+        }
+    }
 }
 
-/// One Gauss-Kronrod rule on a piece; `buf`, `g` are scratch of length
-/// `n`.
+/// Most points of one rule application (Gauss-Kronrod 7/15: 15).
+pub(crate) const RULE_POINTS: usize = 15;
+
+/// One Gauss-Kronrod rule on a piece; `bufs` is scratch of length
+/// `RULE_POINTS n` (the integrand at every point), `g` of length `n`.
 #[inline(always)]
 fn rule<F: VecIntegrand>(
     table: &Rule,
     f: &mut F,
     ends: (f64, f64),
     (a, b, kind): (f64, f64, Kind),
-    buf: &mut [Complex64],
+    bufs: &mut [Complex64],
     g: &mut [Complex64],
 ) -> Result<Piece, NumericalError> {
-    let n = buf.len();
+    let n = g.len();
     let c = 0.5 * (a + b);
     let h = 0.5 * (b - a);
     let mut k = vec![Complex64::new(0.0, 0.0); n];
@@ -135,15 +149,28 @@ fn rule<F: VecIntegrand>(
     let open_end = kind != Kind::Plain && b == 1.0;
     let mut content = if open_end { vec![0.0; n] } else { Vec::new() };
     let last = table.xgk.len() - 1;
+    // the points in the order of the sums below: -x_i, +x_i, ..., the centre
+    let mut xs = [0.0; RULE_POINTS];
+    let mut jacs = [0.0; RULE_POINTS];
+    let np = table.points();
     for i in 0..=last {
         let pts: &[f64] = if i == last {
             &[c]
         } else {
             &[c - h * table.xgk[i], c + h * table.xgk[i]]
         };
-        for &s in pts {
+        for (e, &s) in pts.iter().enumerate() {
             let (x, jac) = kind.map(s, ends);
-            f.eval(x, buf);
+            xs[2 * i + e] = x;
+            jacs[2 * i + e] = jac;
+        }
+    }
+    f.eval_batch(&xs[..np], &mut bufs[..np * n]);
+    for i in 0..=last {
+        let count = if i == last { 1 } else { 2 };
+        for e in 0..count {
+            let j = 2 * i + e;
+            let (buf, jac) = (&bufs[j * n..(j + 1) * n], jacs[j]);
             let wk = table.wgk[i] * jac;
             for p in 0..n {
                 k[p] += wk * buf[p];
@@ -207,7 +234,7 @@ pub(crate) fn integrate_pieces<F: VecIntegrand>(
     max_evaluations: usize,
 ) -> Result<(VecIntegral, Partition), NumericalError> {
     let table = &GK15;
-    let mut buf = vec![Complex64::new(0.0, 0.0); n];
+    let mut buf = vec![Complex64::new(0.0, 0.0); RULE_POINTS * n];
     let mut g = vec![Complex64::new(0.0, 0.0); n];
     let mut evals = 0usize;
     let mut pieces = Vec::with_capacity(start.len() + 64);
