@@ -125,66 +125,22 @@ impl AtFrequency {
         ks: Complex64::new(0.0, 0.0),
     };
 
+    /// The quantities at the frequency `w` (rad/s): [`Self::lanes`] of one.
     #[inline(always)]
     fn new(track: &DiscreteTrack, w: f64) -> Self {
-        let p = &track.p;
-        let l = p.spacing_m;
-        let flex = Flexibility::new(&p.rail, w);
-        let [c0, c1, c2] = flex.a;
-        let s = match p.rail.shear {
-            None => {
-                let r = csqrt(-c0 / c2);
-                [r, -r]
-            }
-            Some(_) => {
-                let disc = csqrt(c1 * c1 - 4.0 * c2 * c0);
-                let q = if (c1.conj() * disc).re >= 0.0 {
-                    -0.5 * (c1 + disc)
-                } else {
-                    -0.5 * (c1 - disc)
-                };
-                [q / c2, c0 / q]
-            }
-        };
-        let mut u = [Complex64::new(0.0, 0.0); 2];
-        let mut ia = u;
-        let mut lam = u;
-        let mut flip = [false; 2];
-        for j in 0..2 {
-            let mut k = csqrt(s[j]);
-            // the test of free_waves_complex, |Im k| against 1e-14 |k|
-            let tiny2 = 1e-28 * k.norm_sqr();
-            let small = k.im * k.im <= tiny2;
-            if (k.im > 0.0 && !small) || (small && k.re < 0.0) {
-                k = -k;
-            }
-            let k2 = k * k;
-            let b = flex.b[1] * k2 + flex.b[0];
-            let da = 4.0 * c2 * k2 * k + 2.0 * c1 * k;
-            // i a_j = i (-i b / da) = b / da
-            ia[j] = cdiv(b, da);
-            u[j] = k * l;
-            flip[j] = u[j].im > 0.0;
-            let uu = if flip[j] { -u[j] } else { u[j] };
-            // e^{-i uu} = e^{Im uu} (cos Re uu - i sin Re uu)
-            let (sn, cs) = sin_cos(uu.re);
-            lam[j] = uu.im.exp() * Complex64::new(cs, -sn);
-        }
-        AtFrequency {
-            flex,
-            u,
-            ia,
-            lam,
-            flip,
-            ks: p.support_stiffness(Complex64::new(w, 0.0)),
-        }
+        let mut out = [Self::EMPTY];
+        Self::lanes(track, &[w], &mut out);
+        let [at] = out;
+        at
     }
 
-    /// [`Self::new`] at every frequency of `ws` (rad/s) into `out` (the
-    /// same values, bit for bit), in stages over the frequencies so that
-    /// the roots, square roots and divisions run side by side in vector
-    /// registers; the exponentials and the library's sines (beyond
-    /// `SIN_COS_MAX_ARG`) stay calls, in a stage of their own.
+    /// The quantities at every frequency of `ws` (rad/s; at most
+    /// [`super::quadrature::RULE_POINTS`]) into `out`, in stages over the
+    /// frequencies so that the roots, square roots and divisions of
+    /// neighbouring points run side by side; the exponentials and the
+    /// library's sines (beyond `SIN_COS_MAX_ARG`) stay calls, in a stage of
+    /// their own. Each frequency's values are those of the formulas taken
+    /// one frequency at a time, bit for bit.
     #[inline(always)]
     fn lanes(track: &DiscreteTrack, ws: &[f64], out: &mut [AtFrequency]) {
         const N: usize = super::quadrature::RULE_POINTS;
