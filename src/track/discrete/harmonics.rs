@@ -146,6 +146,7 @@ impl AtFrequency {
         const N: usize = super::quadrature::RULE_POINTS;
         let p = &track.p;
         let l = p.spacing_m;
+        debug_assert!(ws.len() <= N && ws.len() <= out.len());
         let n = ws.len().min(N).min(out.len());
         let zero = Complex64::new(0.0, 0.0);
         let mut s = [[zero; 2]; N];
@@ -177,6 +178,7 @@ impl AtFrequency {
             let [b0, b1] = out[i].flex.b;
             for j in 0..2 {
                 let mut k = csqrt(s[i][j]);
+                // the test of free_waves_complex, |Im k| against 1e-14 |k|
                 let tiny2 = 1e-28 * k.norm_sqr();
                 let small = k.im * k.im <= tiny2;
                 if (k.im > 0.0 && !small) || (small && k.re < 0.0) {
@@ -185,6 +187,7 @@ impl AtFrequency {
                 let k2 = k * k;
                 let b = b1 * k2 + b0;
                 let da = 4.0 * c2 * k2 * k + 2.0 * c1 * k;
+                // i a_j = i (-i b / da) = b / da
                 out[i].ia[j] = cdiv(b, da);
                 let u = k * l;
                 out[i].u[j] = u;
@@ -193,7 +196,7 @@ impl AtFrequency {
             }
             out[i].ks = p.support_stiffness(Complex64::new(ws[i], 0.0));
         }
-        // stage 3: lambda_j = e^{Im uu} (cos Re uu - i sin Re uu)
+        // stage 3: lambda_j = e^{-i uu} = e^{Im uu} (cos Re uu - i sin Re uu)
         for i in 0..n {
             for j in 0..2 {
                 let (sn, cs) = sin_cos(uu[i][j].re);
