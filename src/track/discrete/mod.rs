@@ -54,6 +54,7 @@ use crate::track::rail::RailBeam;
 
 mod bands;
 pub mod harmonics;
+mod integrand;
 mod lattice;
 mod quadrature;
 pub mod table;
